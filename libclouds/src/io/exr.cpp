@@ -8,10 +8,12 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include <algorithm>
 #include <cstring>
 #include <set>
+#include <thread>
 
 #include "clouds/error.h"
 #include "io/atomic_write.h"
@@ -64,6 +66,16 @@ bool reservedAttribute(const Imf::Header& header, const std::string& key) {
   return key.empty() || kMultiPart.count(key) || header.find(key) != header.end();
 }
 
+/// Threads of OpenEXR's global pool: one per core, set up on first use.
+int exrThreads() {
+  static const int n = [] {
+    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    if (Imf::globalThreadCount() < cores) Imf::setGlobalThreadCount(cores);
+    return Imf::globalThreadCount();
+  }();
+  return n;
+}
+
 }  // namespace
 
 void writeExr(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
@@ -89,7 +101,10 @@ void writeExr(const fs::path& target, int width, int height, const std::vector<E
       header.insert(key, Imf::StringAttribute(value));
     }
   atomicWrite(target, [&](const fs::path& tmp) {
-    Imf::OutputFile file(tmp.c_str(), header);
+    // ZIP compression of a 1080p plate's layers takes longer than rendering it on one
+    // thread; OpenEXR compresses its 16-line blocks in parallel on its own pool (the bytes
+    // do not depend on the thread count).
+    Imf::OutputFile file(tmp.c_str(), header, exrThreads());
     file.setFrameBuffer(frame);
     file.writePixels(height);
   });
