@@ -104,6 +104,7 @@ int main(int argc, char** argv) {
     clouds::Image8 preview;
     if (!previewPath.empty()) preview = clouds::compositePreview(scene, plate);
     const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
+    const clouds::RenderTimings timings = plate.timings;
     clouds::writePlateExr(outPath, scene, std::move(plate));
     if (!previewPath.empty()) {
       try {
@@ -123,6 +124,12 @@ int main(int argc, char** argv) {
                 (scene.clouds.temporal ? scene.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs,
                 cloudPixels / renderSeconds * 1e-6, densitySamples * 1e-6,
                 clouds::isaName(clouds::resolveIsa(opt.isa)), outPath.c_str());
+    if (scene.terrain)
+      std::printf("cloudrender: terrain %.3f s of it: build %.3f s, cloud-shadow map %.3f s, full-resolution pass "
+                  "%.3f s; ray queries %.3f CPU s for %.2f M rays (clouds %.3f s, upscale %.3f s)\n",
+                  timings.terrainBuild + timings.cloudShadowMap + timings.terrainCompose, timings.terrainBuild,
+                  timings.cloudShadowMap, timings.terrainCompose, timings.traceCpu, double(timings.rays) * 1e-6,
+                  timings.clouds, timings.upscale);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cloudrender: error: %s\n", e.what());
     return 1;

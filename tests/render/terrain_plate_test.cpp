@@ -2,13 +2,16 @@
 // shadows that match Beer's law and follow the sun, and no Embree device without terrain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "clouds/image_io.h"
 #include "clouds/renderer.h"
 #include "common/uniform_clouds.h"
 #include "kernel/uniforms.h"
 #include "render/terrain_pass.h"
+#include "render/seed_scene.h"
 #include "render/texture_views.h"
 #include "terrain/terrain.h"
 
@@ -144,4 +147,28 @@ TEST(TerrainPlate, BlobShadowMatchesBeerAndFollowsTheSun) {
   EXPECT_NEAR(moment / weight, 1155.0, 100.0);  // the shadow's centre
   // the slanted path through the layer is 1000 / sin(60) m long
   EXPECT_NEAR(darkest, std::exp(-double(m) * 1000.0 / std::sin(60.0 * M_PI / 180.0) / 48.0), 5e-3);
+}
+
+TEST(TerrainPlate, CloudShadowMapHasTheSameBitsForEveryIsa) {
+  // The seed-asset clouds over the default procedural terrain: a map with real structure.
+  Scene s = test::seedAssetScene(32, 18, 64);
+  s.terrain = TerrainParams{};
+  auto t = loadTextures(s);
+  PaddedTextures storage;
+  auto tx = makeShaderTextures(*t, storage);
+  const kernel::ShaderUniforms u = kernel::computeUniforms(s);
+  const TerrainPass scalar(s, u, tx, Isa::Scalar);
+  const auto& ref = scalar.shadowMap().transmittance;
+  const auto [lo, hi] = std::minmax_element(ref.begin(), ref.end());
+  ASSERT_LT(*lo, 0.5f);  // some ground lies under thick cloud...
+  ASSERT_EQ(*hi, 1.f);   // ...and some under open sky
+  for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
+    if (!isaSupported(isa)) continue;
+    const TerrainPass simd(s, u, tx, isa);
+    const auto& map = simd.shadowMap().transmittance;
+    ASSERT_EQ(map.size(), ref.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < ref.size(); ++i) differ += std::memcmp(&map[i], &ref[i], sizeof(float)) != 0;
+    EXPECT_EQ(differ, 0u) << isaName(isa);
+  }
 }

@@ -1,5 +1,6 @@
 // libclouds: rendering a cloud plate.
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -29,6 +30,19 @@ struct RenderOptions {
   ProgressFn progress;    ///< fraction of the cloud image done
 };
 
+/// Where a render's wall time went, in seconds (0 for a stage that did not run).
+struct RenderTimings {
+  double terrainBuild = 0;    ///< heightfield (file or procedural) and its Embree BVH
+  double cloudShadowMap = 0;  ///< the terrain's cloud-shadow map
+  double clouds = 0;          ///< the cloud image's tiles (with a terrain, their depth rays included)
+  double upscale = 0;         ///< the cloud image to the plate's resolution
+  double terrainCompose = 0;  ///< full-resolution terrain rays, ground shading, beauty/depth/shadow images
+  /// CPU seconds spent inside Embree's ray queries (depth, primary and shadow rays), summed
+  /// over threads: divide by the cores used for its share of the wall time.
+  double traceCpu = 0;
+  int64_t rays = 0;  ///< rays those queries traced
+};
+
 /// A rendered plate at the scene's full resolution; every array is row-major, row 0 = TOP.
 /// With a terrain, rgba is the cloud plate held out by the terrain and `beauty` the composite.
 struct Plate {
@@ -43,6 +57,7 @@ struct Plate {
   std::vector<float> cloudShadow;    ///< sun transmittance through the clouds at the ground hit (1 elsewhere)
   double renderSeconds = 0;
   double densitySamples = 0;         ///< total density evaluations of the render
+  RenderTimings timings;
 };
 
 /// Render the scene's cloud plate (SHADER.md sections 3-7) with the given textures.

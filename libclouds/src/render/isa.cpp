@@ -54,4 +54,15 @@ TileFunction selectTileFunction(Isa isa) {
   }
 }
 
+ShadowFunction selectShadowFunction(Isa isa) {
+  const Isa r = resolveIsa(isa);
+  if (!isaSupported(r)) throw Error(std::string("this CPU cannot run the ") + isaName(r) + " kernels");
+  switch (r) {
+    case Isa::Sse4: return shadowFunction_sse4();
+    case Isa::Avx2: return shadowFunction_avx2();
+    case Isa::Avx512: return shadowFunction_avx512();
+    default: return shadowFunction_scalar();
+  }
+}
+
 }  // namespace clouds

@@ -1,4 +1,4 @@
-// The one place that picks the instruction set of the tile kernel (STYLE.md 5).
+// The one place that picks the instruction set of the tile and cloud-shadow kernels (STYLE.md 5).
 #pragma once
 #include "clouds/renderer.h"
 #include "render/tile_job.h"
@@ -9,9 +9,15 @@ TileFunction tileFunction_scalar();
 TileFunction tileFunction_sse4();
 TileFunction tileFunction_avx2();
 TileFunction tileFunction_avx512();
+ShadowFunction shadowFunction_scalar();
+ShadowFunction shadowFunction_sse4();
+ShadowFunction shadowFunction_avx2();
+ShadowFunction shadowFunction_avx512();
 
 /// The kernel for an ISA; Isa::Auto is the widest this CPU runs. Throws clouds::Error
 /// when the CPU lacks the ISA asked for.
 TileFunction selectTileFunction(Isa isa);
+/// The cloud-shadow kernel of an ISA, chosen the same way.
+ShadowFunction selectShadowFunction(Isa isa);
 
 }  // namespace clouds

@@ -1,12 +1,14 @@
-// The tile kernel built for one instruction set: scalar (see render/isa.cpp for the choice).
+// The tile and cloud-shadow kernels built for one instruction set: scalar (see render/isa.cpp for the choice).
 
 #define CLOUDS_ISA_NAMESPACE isa_base
 
 #include "render/isa.h"
+#include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
 
 namespace clouds {
 
 TileFunction tileFunction_scalar() { return &kernel::renderTileLanes<kernel::ScalarLanes>; }
+ShadowFunction shadowFunction_scalar() { return &kernel::cloudShadowLanes<kernel::ScalarLanes>; }
 
 }  // namespace clouds

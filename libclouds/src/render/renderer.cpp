@@ -116,11 +116,21 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   plate.width = scene.width;
   plate.height = scene.height;
   const size_t full = size_t(scene.width) * scene.height;
+  RenderTimings& timings = plate.timings;
+  auto since = [](std::chrono::steady_clock::time_point& t) {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+  };
   auto work = [&] {
+    auto t = std::chrono::steady_clock::now();
     if (scene.terrain) {
-      terrain = std::make_unique<TerrainPass>(scene, u, tx);
+      terrain = std::make_unique<TerrainPass>(scene, u, tx, options.isa);
       job.depth = &TerrainPass::traceDepth;
       job.depthContext = terrain.get();
+      timings.terrainBuild = terrain->buildSeconds();
+      timings.cloudShadowMap = since(t) - timings.terrainBuild;
     }
     // the plate's (zero-filled) vectors are allocated by other tasks while the tiles render
     tbb::task_group allocate;
@@ -140,12 +150,20 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
       }
     }, tbb::simple_partitioner());
     allocate.wait();
+    timings.clouds = since(t);
     // (at ds = 1 both upscales are exact copies)
     upscaleBilinear(img.rgba, img.width, img.height, 4, plate.rgba, scene.width, scene.height);
     upscaleBilinear(img.volumeAlpha, img.width, img.height, 1, plate.volumeAlpha, scene.width, scene.height);
     upscaleNearest(img.cloudDistance, img.width, img.height, plate.cloudDistance, scene.width, scene.height);
     upscaleNearest(img.samples, img.width, img.height, plate.samples, scene.width, scene.height);
-    if (terrain) terrain->compose(scene, plate);
+    timings.upscale = since(t);
+    if (terrain) {
+      terrain->compose(scene, plate);
+      timings.terrainCompose = since(t);
+      const auto traced = terrain->traceStats();
+      timings.traceCpu = traced.seconds;
+      timings.rays = traced.rays;
+    }
   };
   // the upscale runs in the same arena: --threads bounds every parallel part of the render
   if (options.threads > 0) {

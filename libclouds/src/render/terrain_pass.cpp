@@ -1,12 +1,17 @@
 // The terrain's part of a plate (render/terrain_pass.h).
 #include "render/terrain_pass.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "kernel/density.h"
+#include "render/isa.h"
 #include "render/sky.h"
 #include "render/tile_kernel.h"
 #include "terrain/terrain.h"
@@ -35,12 +40,15 @@ bool shellRoots(const kernel::ShaderUniforms& u, const double p[3], const double
 }
 
 constexpr int kShadowMapSize = 256;
-constexpr int kShadowSteps = 24;
 
 }  // namespace
 
-TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx)
-    : u_(u), terrain_(Terrain::create(*scene.terrain, scene.baseDir, "terrain")), skyDepth_(100.f * u.farPlane) {
+TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
+                         Isa isa)
+    : u_(u), skyDepth_(100.f * u.farPlane) {
+  const auto t0 = std::chrono::steady_clock::now();
+  terrain_ = Terrain::create(*scene.terrain, scene.baseDir, "terrain");
+  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // ---- cloud-shadow map over the terrain's footprint ------------------------------------
   const auto lo = terrain_->boundsMin(), hi = terrain_->boundsMax();
   const int n = kShadowMapSize;
@@ -52,34 +60,42 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
   shadow_.transmittance.assign(size_t(n) * n, 1.f);
   const double sun[3] = {u.sunDir.x, u.sunDir.y, u.sunDir.z};
   if (sun[1] <= 0.0 || u.density == 0.f) return;  // no sun through the layer (the ground is unlit by it anyway)
-  const double unit = u.lightStepLength > 0.f ? u.lightStepLength : 48.0;
   const double rIn = u.cloudHeightMin, rOut = u.cloudHeightMax;
+  const ShadowFunction kernel = selectShadowFunction(isa);
+  // One row of the map per task: the segments in double (scalar), the density samples in
+  // the ISA's lanes (render/shadow_kernel.h); the arrays are padded to whole packets.
+  constexpr int kPad = 16;
+  const int padded = (n + kPad - 1) / kPad * kPad;
   tbb::parallel_for(0, n, [&](int j) {
     kernel::FlushDenormals ftz;
-    for (int i = 0; i < n; ++i) {
-      const float x = shadow_.x0 + float(i) * shadow_.dx, z = shadow_.z0 + float(j) * shadow_.dz;
+    struct alignas(64) Row {
+      float px[kShadowMapSize + kPad], py[kShadowMapSize + kPad], pz[kShadowMapSize + kPad];
+      float enter[kShadowMapSize + kPad], step[kShadowMapSize + kPad], out[kShadowMapSize + kPad];
+    };
+    auto row = std::make_unique<Row>();
+    for (int i = 0; i < padded; ++i) {
+      const float x = shadow_.x0 + float(std::min(i, n - 1)) * shadow_.dx, z = shadow_.z0 + float(j) * shadow_.dz;
       const double p[3] = {x, terrain_->heightAt(x, z), z};
+      row->px[i] = float(p[0]), row->py[i] = float(p[1]), row->pz[i] = float(p[2]);
+      row->enter[i] = 0.f, row->step[i] = 0.f;
       double a0, a1, b0, b1;
-      if (!shellRoots(u, p, sun, rOut, b0, b1) || b1 <= 0) continue;  // the layer is not above
+      if (i >= n || !shellRoots(u, p, sun, rOut, b0, b1) || b1 <= 0) continue;  // the layer is not above
       const double enter = shellRoots(u, p, sun, rIn, a0, a1) && a1 > 0 ? a1 : 0.0;  // leave the inner shell
-      const double exit = b1;
-      if (exit <= enter) continue;
-      const double step = (exit - enter) / kShadowSteps;
-      double depth = 0;
-      for (int k = 0; k < kShadowSteps; ++k) {
-        const double t = enter + (k + 0.5) * step;
-        kernel::Vec3<float> q{float(p[0] + sun[0] * t), float(p[1] + sun[1] * t), float(p[2] + sun[2] * t)};
-        const float h = kernel::heightFraction<L>(u, q);
-        const kernel::Weather<float> W = kernel::sampleWeather<L>(u, tx, q);
-        if (W.coverage <= 0.f) continue;
-        depth += double(kernel::saturate(kernel::cloudDensity<L>(u, tx, q, h, W, 0.f, true, true))) * step / unit;
-      }
-      shadow_.transmittance[size_t(j) * n + i] = float(std::exp(-depth * u.density));
+      if (b1 <= enter) continue;
+      row->enter[i] = float(enter);
+      row->step[i] = float((b1 - enter) / ShadowJob::kSteps);
     }
+    kernel(ShadowJob{&u, &tx, padded, row->px, row->py, row->pz, row->enter, row->step, row->out});
+    std::copy(row->out, row->out + n, shadow_.transmittance.begin() + size_t(j) * n);
   });
 }
 
 TerrainPass::~TerrainPass() = default;
+
+TerrainPass::TraceStats TerrainPass::traceStats() const {
+  const Terrain::TraceStats t = terrain_->traceStats();
+  return {t.seconds, t.rays};
+}
 
 float TerrainPass::cloudShadow(float x, float z) const {
   const int n = shadow_.size;
@@ -130,21 +146,24 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
     light.ambientColor[c] = skyFill[c] * ambientScale;
   }
   const bool transparent = scene.background.kind == BackgroundKind::None;
-  constexpr int P = Terrain::kMaxPacket;
-  tbb::parallel_for(0, h, [&](int y) {
-    float ox[P], oy[P], oz[P], dx[P], dy[P], dz[P], t[P], nx[P], ny[P], nz[P];
-    float px[P], py[P], pz[P], tr[P], sr[P], sg[P], sb[P], r[P], g[P], b[P];
-    for (int xs = 0; xs < w; xs += P) {
-      const int n = std::min(P, w - xs);
-      for (int k = 0; k < n; ++k) {
-        kernel::Vec3<float> d = kernel::cameraDirection(cam, (xs + k + 0.5) / w, 1.0 - (y + 0.5) / h);
+  // Whole rows per query call: the terrain splits them into packets itself, and the shadow
+  // rays of a row are packed densely (Terrain::shadeGround).
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    std::vector<float> scratch(size_t(w) * 20);
+    float* f = scratch.data();
+    float *ox = f, *oy = ox + w, *oz = oy + w, *dx = oz + w, *dy = dx + w, *dz = dy + w, *t = dz + w;
+    float *nx = t + w, *ny = nx + w, *nz = ny + w, *px = nz + w, *py = px + w, *pz = py + w, *tr = pz + w;
+    float *sr = tr + w, *sg = sr + w, *sb = sg + w, *r = sb + w, *g = r + w, *b = g + w;
+    for (int y = rows.begin(); y != rows.end(); ++y) {
+      for (int k = 0; k < w; ++k) {
+        kernel::Vec3<float> d = kernel::cameraDirection(cam, (k + 0.5) / w, 1.0 - (y + 0.5) / h);
         ox[k] = u.cameraPos.x, oy[k] = u.cameraPos.y, oz[k] = u.cameraPos.z;
         dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
         kernel::Vec3<float> sky = skyColor(d);
         sr[k] = sky.x, sg[k] = sky.y, sb[k] = sky.z;
       }
-      terrain_->intersect(n, ox, oy, oz, dx, dy, dz, t, nx, ny, nz);
-      for (int k = 0; k < n; ++k) {
+      terrain_->intersect(w, ox, oy, oz, dx, dy, dz, t, nx, ny, nz);
+      for (int k = 0; k < w; ++k) {
         const bool hit = std::isfinite(t[k]);
         px[k] = ox[k] + dx[k] * (hit ? t[k] : 0.f);
         py[k] = oy[k] + dy[k] * (hit ? t[k] : 0.f);
@@ -153,9 +172,9 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         if (!hit) t[k] = 0.f;
       }
       Terrain::GroundRays rays{px, py, pz, nx, ny, nz, t, tr, sr, sg, sb};
-      terrain_->shadeGround(n, rays, light, r, g, b);
-      for (int k = 0; k < n; ++k) {
-        const size_t i = size_t(y) * w + xs + k;
+      terrain_->shadeGround(w, rays, light, r, g, b);
+      for (int k = 0; k < w; ++k) {
+        const size_t i = size_t(y) * w + k;
         const bool hit = t[k] > 0.f;
         float* cloud = &plate.rgba[i * 4];
         // hold the plate out where the terrain is nearer than the first cloud sample

@@ -1,6 +1,7 @@
 // The terrain's part of a plate (issue: terrain through Embree): depth for the march, the
 // cloud-shadow map, and the full-resolution beauty, depth and cloud-shadow images.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -14,8 +15,10 @@ class Terrain;
 
 class TerrainPass {
  public:
-  /// Builds the Embree terrain of scene.terrain (which must be set) and the cloud-shadow map.
-  TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx);
+  /// Builds the Embree terrain of scene.terrain (which must be set) and the cloud-shadow map
+  /// (with the ISA's kernel: the map has the same bits for every ISA).
+  TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
+              Isa isa = Isa::Auto);
   ~TerrainPass();
 
   /// DepthFunction of the tile kernel: terrain hit distance, or 100 * far_plane.
@@ -29,8 +32,9 @@ class TerrainPass {
   float cloudShadow(float x, float z) const;
 
   /// The map itself: transmittance exp(-density * optical depth) along the sun ray through
-  /// the layer from each ground texel, with the optical depth in the shader's own unit
-  /// (one density sample per light_step_length of path, as the light cone counts it).
+  /// the layer from each ground texel (ShadowJob::kSteps midpoint samples), with the optical
+  /// depth in the shader's own unit (one density sample per light_step_length of path, as
+  /// the light cone counts it).
   struct ShadowMap {
     int size = 0;
     float x0 = 0, z0 = 0, dx = 1, dz = 1;
@@ -39,11 +43,21 @@ class TerrainPass {
   const ShadowMap& shadowMap() const { return shadow_; }
   const Terrain& terrain() const { return *terrain_; }
 
+  /// Wall seconds the constructor spent on the heightfield and its BVH (the rest of it is the shadow map).
+  double buildSeconds() const { return buildSeconds_; }
+  /// The terrain's ray-query counters (Terrain::traceStats).
+  struct TraceStats {
+    double seconds = 0;
+    int64_t rays = 0;
+  };
+  TraceStats traceStats() const;
+
  private:
   const kernel::ShaderUniforms& u_;
   std::unique_ptr<Terrain> terrain_;
   ShadowMap shadow_;
   float skyDepth_;
+  double buildSeconds_ = 0;
 };
 
 }  // namespace clouds

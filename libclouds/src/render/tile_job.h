@@ -33,4 +33,18 @@ struct TileJob {
 /// Renders pixels [x0, x1) x [y0, y1) of the cloud image.
 using TileFunction = void (*)(const TileJob& job, int x0, int y0, int x1, int y1);
 
+/// Sun rays through the cloud layer from n ground points (render/shadow_kernel.h): each
+/// takes kSteps density samples at the midpoints of kSteps equal steps of its segment.
+/// The arrays hold n rounded up to a multiple of 16 entries, 64-byte aligned.
+struct ShadowJob {
+  static constexpr int kSteps = 24;
+  const kernel::ShaderUniforms* uniforms;
+  const kernel::ShaderTextures* textures;
+  int32_t n;
+  const float *px, *py, *pz;  ///< the ground points
+  const float *enter, *step;  ///< sun-ray parameter where the layer starts, and the step; step 0: no layer
+  float* transmittance;       ///< out: exp(-density * optical depth), 1 where step is 0
+};
+using ShadowFunction = void (*)(const ShadowJob& job);
+
 }  // namespace clouds

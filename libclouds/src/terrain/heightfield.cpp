@@ -235,17 +235,19 @@ Heightfield proceduralHeightfield(const TerrainParams& p) {
   const double r = q.valley_radius_m;
   const double ci = 0.5 * double(hf.nx - 1), cj = 0.5 * double(hf.nz - 1);
   hf.y.resize(raw.size());
-  for (int j = 0; j < hf.nz; ++j) {
-    for (int i = 0; i < hf.nx; ++i) {
-      const size_t k = size_t(j) * size_t(hf.nx) + size_t(i);
-      double h = range > 0 ? (raw[k] - minRaw) / range : 0.0;
-      if (r > 0) {
-        const double ddx = (double(i) - ci) * double(hf.dx), ddz = (double(j) - cj) * double(hf.dz);
-        h *= smoothstep(r, 3 * r, std::sqrt(ddx * ddx + ddz * ddz));
+  tbb::parallel_for(tbb::blocked_range<int>(0, hf.nz), [&](const tbb::blocked_range<int>& rows) {
+    for (int j = rows.begin(); j != rows.end(); ++j) {
+      for (int i = 0; i < hf.nx; ++i) {
+        const size_t k = size_t(j) * size_t(hf.nx) + size_t(i);
+        double h = range > 0 ? (raw[k] - minRaw) / range : 0.0;
+        if (r > 0) {
+          const double ddx = (double(i) - ci) * double(hf.dx), ddz = (double(j) - cj) * double(hf.dz);
+          h *= smoothstep(r, 3 * r, std::sqrt(ddx * ddx + ddz * ddz));
+        }
+        hf.y[k] = p.position[1] + float(h) * p.height_scale_m;
       }
-      hf.y[k] = p.position[1] + float(h) * p.height_scale_m;
     }
-  }
+  });
   finishBounds(hf);
   return hf;
 }

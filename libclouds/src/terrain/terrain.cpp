@@ -41,7 +41,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
+#include <vector>
 
 #include "clouds/error.h"
 
@@ -91,6 +93,25 @@ void setLane(R& ray, int k, float ox, float oy, float oz, float dx, float dy, fl
   ray.id[k] = unsigned(k);
   ray.flags[k] = 0;
 }
+
+/// Adds the CPU time of one query call and its ray count to the terrain's counters.
+class TraceTimer {
+ public:
+  TraceTimer(std::atomic<int64_t>& nanos, std::atomic<int64_t>& rays, int n)
+      : nanos_(nanos), t0_(std::chrono::steady_clock::now()) {
+    rays.fetch_add(n, std::memory_order_relaxed);
+  }
+  ~TraceTimer() {
+    const auto dt = std::chrono::steady_clock::now() - t0_;
+    nanos_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(dt).count(), std::memory_order_relaxed);
+  }
+  TraceTimer(const TraceTimer&) = delete;
+  TraceTimer& operator=(const TraceTimer&) = delete;
+
+ private:
+  std::atomic<int64_t>& nanos_;
+  std::chrono::steady_clock::time_point t0_;
+};
 
 }  // namespace
 
@@ -334,6 +355,7 @@ void Terrain::intersectPacket(int n, const float* ox, const float* oy, const flo
 
 void Terrain::intersect(int n, const float* ox, const float* oy, const float* oz, const float* dx, const float* dy,
                         const float* dz, float* tHit, float* nx, float* ny, float* nz, float maxDistance) const {
+  TraceTimer timer(traceNanos_, tracedRays_, n);
   for (int k0 = 0; k0 < n; k0 += kMaxPacket) {
     const int m = std::min(kMaxPacket, n - k0);
     auto off = [&](float* p) { return p ? p + k0 : nullptr; };
@@ -405,6 +427,7 @@ void Terrain::occludedPacket(int n, const float* ox, const float* oy, const floa
 
 void Terrain::occluded(int n, const float* ox, const float* oy, const float* oz, const float* dx, const float* dy,
                        const float* dz, bool* occluded, float maxDistance) const {
+  TraceTimer timer(traceNanos_, tracedRays_, n);
   for (int k0 = 0; k0 < n; k0 += kMaxPacket) {
     const int m = std::min(kMaxPacket, n - k0);
     if (m == 1)
@@ -444,37 +467,38 @@ float Terrain::shadowBias(const float p[3], float distance) {
 void Terrain::shadeGround(int n, const GroundRays& rays, const GroundLight& light, float* r, float* g,
                           float* b) const {
   const float* L = light.sunDirection;
-  for (int k0 = 0; k0 < n; k0 += kMaxPacket) {
-    const int m = std::min(kMaxPacket, n - k0);
-    float sox[kMaxPacket], soy[kMaxPacket], soz[kMaxPacket], sdx[kMaxPacket], sdy[kMaxPacket], sdz[kMaxPacket];
-    bool traced[kMaxPacket], blocked[kMaxPacket];
-    int lanes = 0;
-    int lane[kMaxPacket];
-    // Shadow rays only where the sun could light the point: facing it, under some light.
-    for (int k = 0; k < m; ++k) {
-      const int i = k0 + k;
-      const float nDotL = rays.nx[i] * L[0] + rays.ny[i] * L[1] + rays.nz[i] * L[2];
-      traced[k] = nDotL > 0.f && rays.cloudTransmittance[i] > 0.f;
-      if (!traced[k]) continue;
-      const float p[3] = {rays.px[i], rays.py[i], rays.pz[i]};
-      const float bias = shadowBias(p, rays.distance[i]);
-      sox[lanes] = p[0] + rays.nx[i] * bias;
-      soy[lanes] = p[1] + rays.ny[i] * bias;
-      soz[lanes] = p[2] + rays.nz[i] * bias;
-      sdx[lanes] = L[0], sdy[lanes] = L[1], sdz[lanes] = L[2];
-      lane[k] = lanes++;
-    }
-    if (lanes > 0) occluded(lanes, sox, soy, soz, sdx, sdy, sdz, blocked);
-    for (int k = 0; k < m; ++k) {
-      const int i = k0 + k;
-      const float visibility = traced[k] && !blocked[lane[k]] ? rays.cloudTransmittance[i] : 0.f;
-      const float p[3] = {rays.px[i], rays.py[i], rays.pz[i]};
-      const float nrm[3] = {rays.nx[i], rays.ny[i], rays.nz[i]};
-      const float sky[3] = {rays.skyR[i], rays.skyG[i], rays.skyB[i]};
-      float rgb[3];
-      ground::shade(shading_, light, p, nrm, visibility, rays.distance[i], sky, rgb);
-      r[i] = rgb[0], g[i] = rgb[1], b[i] = rgb[2];
-    }
+  // Shadow rays only where the sun could light the point (facing it, under some light),
+  // packed densely so that the packets of the one occluded() call are full.
+  thread_local std::vector<float> scratch;
+  thread_local std::vector<int> lane;
+  thread_local std::unique_ptr<bool[]> blocked;
+  thread_local int blockedSize = 0;
+  scratch.resize(size_t(n) * 6);
+  lane.resize(size_t(n));
+  if (blockedSize < n) blocked = std::make_unique<bool[]>(size_t(blockedSize = n));
+  float *sox = scratch.data(), *soy = sox + n, *soz = soy + n, *sdx = soz + n, *sdy = sdx + n, *sdz = sdy + n;
+  int lanes = 0;
+  for (int i = 0; i < n; ++i) {
+    const float nDotL = rays.nx[i] * L[0] + rays.ny[i] * L[1] + rays.nz[i] * L[2];
+    lane[i] = -1;
+    if (!(nDotL > 0.f && rays.cloudTransmittance[i] > 0.f)) continue;
+    const float p[3] = {rays.px[i], rays.py[i], rays.pz[i]};
+    const float bias = shadowBias(p, rays.distance[i]);
+    sox[lanes] = p[0] + rays.nx[i] * bias;
+    soy[lanes] = p[1] + rays.ny[i] * bias;
+    soz[lanes] = p[2] + rays.nz[i] * bias;
+    sdx[lanes] = L[0], sdy[lanes] = L[1], sdz[lanes] = L[2];
+    lane[i] = lanes++;
+  }
+  if (lanes > 0) occluded(lanes, sox, soy, soz, sdx, sdy, sdz, blocked.get());
+  for (int i = 0; i < n; ++i) {
+    const float visibility = lane[i] >= 0 && !blocked[lane[i]] ? rays.cloudTransmittance[i] : 0.f;
+    const float p[3] = {rays.px[i], rays.py[i], rays.pz[i]};
+    const float nrm[3] = {rays.nx[i], rays.ny[i], rays.nz[i]};
+    const float sky[3] = {rays.skyR[i], rays.skyG[i], rays.skyB[i]};
+    float rgb[3];
+    ground::shade(shading_, light, p, nrm, visibility, rays.distance[i], sky, rgb);
+    r[i] = rgb[0], g[i] = rgb[1], b[i] = rgb[2];
   }
 }
 

@@ -8,6 +8,7 @@
 // terrain.cpp.
 #pragma once
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -102,7 +103,7 @@ class Terrain {
     const float *skyR, *skyG, *skyB;  ///< sky colour behind the point (what the fog fades to)
   };
   /// Ground colours of n hits: traces one shadow ray per lane towards the sun against the
-  /// terrain (as a packet; lanes facing away from the sun or under opaque cloud trace none)
+  /// terrain (in full packets; lanes facing away from the sun or under opaque cloud trace none)
   /// and applies ground_shading.h. Writes r, g, b[k] for k < n.
   void shadeGround(int n, const GroundRays& rays, const GroundLight& light, float* r, float* g, float* b) const;
   /// One hit: the same as shadeGround() with n = 1.
@@ -112,6 +113,14 @@ class Terrain {
   const GroundShading& groundShading() const { return shading_; }
 
   const Stats& stats() const { return stats_; }
+  /// Rays traced by intersect() and occluded() so far (their single-ray calls
+  /// intersect1()/occluded1() are not counted) and the CPU seconds spent in them, summed
+  /// over the calling threads: the "tracing" share of a render.
+  struct TraceStats {
+    double seconds = 0;
+    int64_t rays = 0;
+  };
+  TraceStats traceStats() const { return {double(traceNanos_.load()) * 1e-9, tracedRays_.load()}; }
   /// Embree devices alive in this process (every Terrain owns one; tests check that none
   /// exists without a terrain).
   static int liveDevices();
@@ -133,6 +142,8 @@ class Terrain {
   GroundShading shading_{};
   Stats stats_;
   std::unique_ptr<Embree> rtc_;
+  // one relaxed update per intersect()/occluded() call: callers pass whole rows or packets
+  mutable std::atomic<int64_t> traceNanos_{0}, tracedRays_{0};
 };
 
 /// The shading constants of the parameters' material and fog over these heights.
