@@ -94,3 +94,128 @@ TEST(March, HighLayerAloneFromBelow) {
   float expect = (a - (1.f - cov)) / cov * cov;
   EXPECT_NEAR(p.rgba[3], std::min(1.f, expect), 1e-5f);
 }
+
+// ---- the two shortcut switches: clouds.big_steps and clouds.early_termination -------------
+
+namespace {
+
+/// A column with an empty gap: from 1600 m straight up (far plane 3000 m, 64 steps: 32 steps of
+/// 93.75 m), full coverage, but the height profile (0.6, 0.6, 1, 1) makes the density 0 below
+/// h = 0.6 (3600 m) and m above it.
+Scene gapColumnScene(float m) {
+  Scene s = uniformScene(64, m);
+  s.camera.position = {0.f, 1600.f, 0.f};
+  s.camera.far_plane = 3000.f;
+  s.clouds.gradient_low = s.clouds.gradient_med = s.clouds.gradient_high = {0.6f, 0.6f, 1.f, 1.f};
+  return s;
+}
+
+}  // namespace
+
+TEST(March, WithoutBigStepsTheUniformColumnTakesOneSampleAStep) {
+  // big_steps false: stepLength is 1 from the start, so the first hit does not back up and
+  // the march takes exactly steps/2 samples (against steps/2 + 2 and a resample with them).
+  for (Integration mode : {Integration::Reference, Integration::Convergent})
+    for (int steps : {8, 16, 64}) {
+      const float m = 0.05f;
+      Scene s = uniformScene(steps, m);
+      s.clouds.integration = mode;
+      s.clouds.big_steps = false;
+      Plate p = renderPlate(s, uniformTextures());
+      const int n = steps / 2;
+      const double dt = 400.0 / n, sigma = m * 64.0 / 3500.0;
+      const double alpha = mode == Integration::Reference ? 1.0 - std::pow(1.0 - m, n) : 1.0 - std::exp(-sigma * n * dt);
+      EXPECT_NEAR(p.rgba[3], alpha, 2e-6) << steps;
+      EXPECT_NEAR(p.rgba[0], 0.5 * alpha, 2e-6) << steps;
+      EXPECT_EQ(p.samples[0], float(n)) << steps;
+      // the first sample is the march's start, the camera itself
+      EXPECT_EQ(p.cloudDistance[0], 0.f) << steps;
+      s.clouds.big_steps = true;
+      EXPECT_EQ(renderPlate(s, uniformTextures()).samples[0], float(n + 3)) << steps;
+    }
+}
+
+TEST(March, BigStepsOverAnEmptyGapBackUpIntoIt) {
+  // Step k is at 1600 + 93.75 k m; the density is m from k = 22 (3662.5 m) on.
+  // Big steps: k = 0..10 sampled empty, then stepLength 3: 13, 16, 19, 22 (a hit) -> back up to
+  // 20 and resample there with the stale h of 22 (the quirk: density m), 21 is empty, 22..31
+  // hit: 11 hits, 11 + 4 + 1 + 11 = 27 samples, first hit at 20 steps (1875 m).
+  // No big steps: every k = 0..31 sampled, 22..31 hit: 10 hits, 32 samples, first hit 2062.5 m.
+  const float m = 0.05f;
+  Scene s = gapColumnScene(m);
+  Plate on = renderPlate(s, uniformTextures());
+  s.clouds.big_steps = false;
+  Plate off = renderPlate(s, uniformTextures());
+  EXPECT_NEAR(on.rgba[3], 1.0 - std::pow(1.0 - m, 11), 2e-6);
+  EXPECT_EQ(on.samples[0], 27.f);
+  EXPECT_NEAR(on.cloudDistance[0], 1875.f, 1e-2f);
+  EXPECT_NEAR(off.rgba[3], 1.0 - std::pow(1.0 - m, 10), 2e-6);
+  EXPECT_NEAR(off.rgba[0], 0.5 * (1.0 - std::pow(1.0 - m, 10)), 2e-6);
+  EXPECT_EQ(off.samples[0], 32.f);
+  EXPECT_NEAR(off.cloudDistance[0], 2062.5f, 1e-2f);
+}
+
+TEST(March, EarlyTerminationStopsAtTheFirstStepOverTheThreshold) {
+  // density 0.5: alpha after k samples is 1 - 0.5^k, exact in float. The march stops at the
+  // first k with alpha >= t (>=: t = 0.75 stops at k = 2 exactly); each hit is one sample, the
+  // big steps' back-up adds one resample.
+  const std::pair<float, int> cases[] = {{0.f, 0}, {0.5f, 1}, {0.75f, 2}, {0.8f, 3}, {0.9f, 4}, {0.99f, 7}, {0.999f, 10}};
+  for (bool big : {true, false})
+    for (auto [t, k] : cases) {
+      Scene s = uniformScene(128, 0.5f);
+      s.clouds.big_steps = big;
+      s.clouds.early_termination = t;
+      Plate p = renderPlate(s, uniformTextures());
+      EXPECT_EQ(p.rgba[3], k ? float(1.0 - std::pow(0.5, k)) : 0.f) << t << " big " << big;
+      EXPECT_EQ(p.samples[0], float(k + (big && k ? 1 : 0))) << t << " big " << big;
+    }
+}
+
+TEST(March, EarlyTerminationInConvergentModeStopsAtTheFirstStepOverTheThreshold) {
+  // convergent, density 1, 16 steps straight up: 8 + 2 steps of 50 m, each of opacity
+  // a = 1 - exp(-64/3500 * 50); alpha after k steps is 1 - (1 - a)^k
+  const double a = -std::expm1(-64.0 / 3500.0 * 50.0);
+  for (bool big : {true, false})
+    for (float t : {0.7f, 0.9f, 0.95f, 0.99f}) {
+      int k = 1;
+      while (1.0 - std::pow(1.0 - a, k) < t) ++k;
+      ASSERT_GT(1.0 - std::pow(1.0 - a, k) - t, 1e-4) << "the threshold must not sit on a step";
+      Scene s = uniformScene(16, 1.f);
+      s.clouds.integration = Integration::Convergent;
+      s.clouds.big_steps = big;
+      s.clouds.early_termination = t;
+      Plate p = renderPlate(s, uniformTextures());
+      EXPECT_NEAR(p.rgba[3], 1.0 - std::pow(1.0 - a, k), 2e-6) << t;
+      EXPECT_EQ(p.samples[0], float(k + (big ? 1 : 0))) << t << " big " << big;
+    }
+}
+
+TEST(March, AlphaPassesTheOriginalThresholdOnlyWithoutEarlyTermination) {
+  // 128 steps straight up: 66 steps of 6.25 m are there (64 without big steps), each of
+  // opacity a: the density m = 0.1 (reference) or 1 - exp(-(64 / 3500) * 6.25) at m = 1
+  // (convergent). At 0.99 the march stops at the first k with 1 - (1 - a)^k >= 0.99 (k = 44
+  // and 41); at 1 it takes every step and alpha ends well past 0.99.
+  for (Integration mode : {Integration::Reference, Integration::Convergent})
+    for (bool big : {true, false}) {
+      const bool ref = mode == Integration::Reference;
+      const float m = ref ? 0.1f : 1.f;
+      const double a = ref ? 0.1 : -std::expm1(-64.0 / 3500.0 * 6.25);
+      int k = 1;
+      while (1.0 - std::pow(1.0 - a, k) < 0.99) ++k;
+      EXPECT_EQ(k, ref ? 44 : 41);
+      Scene s = uniformScene(128, m);
+      s.clouds.integration = mode;
+      s.clouds.big_steps = big;
+      Plate orig = renderPlate(s, uniformTextures());
+      s.clouds.early_termination = 1.f;
+      Plate exact = renderPlate(s, uniformTextures());
+      const int n = big ? 66 : 64;
+      EXPECT_NEAR(orig.rgba[3], 1.0 - std::pow(1.0 - a, k), 4e-6) << "big " << big;
+      EXPECT_GE(orig.rgba[3], 0.99f);
+      EXPECT_LT(orig.rgba[3], 0.992f);
+      EXPECT_EQ(orig.samples[0], float(k + big));
+      EXPECT_NEAR(exact.rgba[3], 1.0 - std::pow(1.0 - a, n), 4e-6) << "big " << big;
+      EXPECT_GT(exact.rgba[3], 0.998f) << "big " << big;
+      EXPECT_EQ(exact.samples[0], float(n + big));
+    }
+}

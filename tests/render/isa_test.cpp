@@ -70,6 +70,34 @@ TEST(IsaParity, EverySwitch) {
   expectSameBitsOnEveryIsa(s, "debug switches");
 }
 
+TEST(IsaParity, ShortcutsOff) {
+  // big steps off and early termination at 1, alone and together, in both integration modes;
+  // weather1 leaves empty sky, so the coverage grid's steps without a weather sample run too
+  for (Integration mode : {Integration::Reference, Integration::Convergent}) {
+    Scene s = seedScene();
+    s.clouds.integration = mode;
+    const Plate orig = renderPlate(s, *loadTextures(s));
+    s.clouds.big_steps = false;
+    expectSameBitsOnEveryIsa(s, "no big steps");
+    const Plate small = renderPlate(s, *loadTextures(s));
+    s.clouds.early_termination = 1.f;
+    expectSameBitsOnEveryIsa(s, "no big steps, no early termination");
+    s.clouds.big_steps = true;
+    expectSameBitsOnEveryIsa(s, "no early termination");
+    s.clouds.early_termination = 0.9f;
+    expectSameBitsOnEveryIsa(s, "early termination at 0.9");
+    // the switch changed the plate, so the comparisons above are not of the default again
+    EXPECT_NE(firstDifference(orig.rgba, small.rgba), orig.rgba.size());
+    EXPECT_NE(firstDifference(orig.samples, small.samples), orig.samples.size());
+  }
+  Scene s = test::seedAssetScene(53, 29, 40);
+  s.camera.position = {0.f, 3000.f, 0.f};
+  s.camera.rotation_deg = {0.f, 40.f, 0.f};
+  s.clouds.big_steps = false;
+  s.clouds.early_termination = 1.f;
+  expectSameBitsOnEveryIsa(s, "inside, shortcuts off");
+}
+
 TEST(IsaParity, NaNLobesAndEqualBounds) {
   // HG at g = 1 is 0/0 looking into the sun: max() must drop the NaN lobe on every width
   // (xsimd's != is an ordered compare, so a NaN test written as x != x fails there)

@@ -56,6 +56,19 @@ TEST(MarchPlan, DaylightSkipsNothing) {
   expectSkipsChangeNothing(s, false, false);
 }
 
+TEST(MarchPlan, SkipsAreExactWithTheShortcutsOff) {
+  // without big steps and early termination the grid's empty steps advance by 1, as the
+  // weather-sampled ones do
+  Scene s = defaultScene();
+  s.clouds.big_steps = false;
+  expectSkipsChangeNothing(s, false, false);
+  s.clouds.early_termination = 1.f;
+  expectSkipsChangeNothing(s, false, false);
+  s.sun.elevation_deg = -40.f;
+  s.clouds.coverage_high = 0.f;
+  expectSkipsChangeNothing(s, true, true);
+}
+
 TEST(MarchPlan, CoverageGridIsConservative) {
   // wherever the grid says "empty", the weather sample agrees, at random points and wind
   Scene s = defaultScene();

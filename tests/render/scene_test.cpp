@@ -110,3 +110,45 @@ TEST(Scene, ValidateCatchesOutOfRangeValuesSetInCode) {
   s.clouds.density = NAN;
   EXPECT_THROW(validateScene(s), Error);
 }
+
+TEST(Scene, ShortcutSwitchesDefaultToTheOriginalAndRoundTrip) {
+  Scene d = parseScene("{}");
+  EXPECT_TRUE(d.clouds.big_steps);
+  EXPECT_EQ(d.clouds.early_termination, 0.99f);
+  Scene s = parseScene(R"({"clouds":{"big_steps":false,"early_termination":1}})");
+  EXPECT_FALSE(s.clouds.big_steps);
+  EXPECT_EQ(s.clouds.early_termination, 1.f);
+  EXPECT_EQ(parseScene(R"({"clouds":{"early_termination":0}})").clouds.early_termination, 0.f);
+  Scene r = parseScene(sceneToJson(s));
+  EXPECT_FALSE(r.clouds.big_steps);
+  EXPECT_EQ(r.clouds.early_termination, 1.f);
+  r = parseScene(sceneToJson(d));
+  EXPECT_TRUE(r.clouds.big_steps);
+  EXPECT_EQ(r.clouds.early_termination, 0.99f);
+}
+
+TEST(Scene, BadShortcutSwitchesNameTheKey) {
+  EXPECT_EQ(errorOf(R"({"clouds":{"early_termination":1.5}})"),
+            "test.json: clouds.early_termination: expected a number in [0, 1], got 1.5");
+  EXPECT_EQ(errorOf(R"({"clouds":{"early_termination":-0.1}})"),
+            "test.json: clouds.early_termination: expected a number in [0, 1], got -0.1");
+  EXPECT_EQ(errorOf(R"({"clouds":{"early_termination":"off"}})"),
+            "test.json: clouds.early_termination: expected a number in [0, 1], got \"off\"");
+  EXPECT_NE(errorOf(R"({"clouds":{"early_termination":null}})").find("clouds.early_termination: expected a number"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"clouds":{"early_termination":true}})").find("clouds.early_termination: expected a number"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(R"({"clouds":{"big_steps":0}})"), "test.json: clouds.big_steps: expected true or false, got 0");
+  EXPECT_EQ(errorOf(R"({"clouds":{"big_steps":"no"}})"),
+            "test.json: clouds.big_steps: expected true or false, got \"no\"");
+  Scene s = demoScene();
+  s.clouds.early_termination = 1.01f;
+  try {
+    validateScene(s);
+    ADD_FAILURE() << "1.01 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("clouds.early_termination"), std::string::npos) << e.what();
+  }
+  s.clouds.early_termination = NAN;
+  EXPECT_THROW(validateScene(s), Error);
+}

@@ -74,6 +74,13 @@ struct CloudParams {
   bool debug_no_low_freq = false, debug_no_high_freq = false, debug_no_curl = false;
   SphereIntersection sphere_intersection = SphereIntersection::Robust;
   Integration integration = Integration::Reference;
+  /// libclouds extension: the march's big steps (stepLength 3 after more than 10 empty steps,
+  /// backing up on the first hit), as the original takes them. false: every step is one
+  /// small step (no growth, no back-up).
+  bool big_steps = true;
+  /// libclouds extension: the march stops once the pixel's alpha reaches this value; the
+  /// original's 0.99. 1 makes the stop exact (an alpha of 1 lets nothing more through).
+  float early_termination = 0.99f;
 };
 
 struct CameraParams {

@@ -28,7 +28,9 @@ struct RayOutput {
   typename L::F samples;          ///< density() evaluations (march + light)
 };
 
-/// raymarch(): §4. `rs` start, `v` step vector, `steps` float step count per lane.
+/// raymarch(): §4. `rs` start, `v` step vector, `steps` float step count per lane. Two
+/// libclouds switches (uniforms, default the original's): `bigSteps` 0 keeps stepLength at 1
+/// (no growth, so no back-up either), and the stop at res.a >= 0.99 uses `earlyTermination`.
 template <class L>
 inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTextures& tx,
                                     Vec3<typename L::F> pos, const Vec3<typename L::F>& v,
@@ -40,14 +42,17 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
   using M = typename L::M;
   const Vec3<F> ro = splat3<F>(u.cameraPos);
   Vec4<F> res{F(0.f), F(0.f), F(0.f), F(0.f)};
-  F zeroCount(0.f), stepLength(3.f), i(0.f);
+  // BIG_STEP is 3 in the original; without big steps it is 1, so every stepLength below is 1,
+  // the back-up never fires and the empty-step paths (grid and weather) advance by 1 per step
+  const F one(1.f), big(u.bigSteps ? 3.f : 1.f);
+  F zeroCount(0.f), stepLength = big, i(0.f);
   const F stepLen = length(v);  // metres per small step (convergent mode)
-  const F one(1.f), big(3.f);
+  const F alphaStop(u.earlyTermination);
   auto nextStep = [&](F zc) { return select(zc > F(10.f), big, one); };
 
   while (true) {
     // loop condition and the two early exits
-    M stop = (!(i < steps)) | (distance(ro, pos) >= depth) | (res.w >= F(0.99f));
+    M stop = (!(i < steps)) | (distance(ro, pos) >= depth) | (res.w >= alphaStop);
     F h = heightFraction<L>(u, pos);
     if (u.allowInClouds) stop = stop | (pos.y < F(u.zeroPoint.y)) | (h < F(0.f)) | (h > F(1.f));
     active = andNot(active, stop);

@@ -90,6 +90,8 @@ struct ShaderUniforms {
   int32_t gpuFloatIntersection;  ///< 1: the shader's plain float quadratic for the shells
   int32_t convergent;            ///< 1: step-size-independent integration (Integration::Convergent)
   float sigmaPerDensity;         ///< convergent: extinction per metre of a sample density of 1
+  int32_t bigSteps;              ///< 1: stepLength 3 after more than 10 empty steps, with the back-up (the original)
+  float earlyTermination;        ///< the march stops at alpha >= this (the original's 0.99)
 };
 static_assert(std::is_trivially_copyable_v<ShaderUniforms> && std::is_standard_layout_v<ShaderUniforms>,
               "ShaderUniforms must stay a plain constant buffer");

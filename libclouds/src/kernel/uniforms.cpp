@@ -133,6 +133,8 @@ ShaderUniforms computeUniforms(const Scene& scene) {
   u.debugNoCurl = c.debug_no_curl;
   u.gpuFloatIntersection = c.sphere_intersection == SphereIntersection::GpuFloat;
   u.convergent = convergent;
+  u.bigSteps = c.big_steps;
+  u.earlyTermination = c.early_termination;
   // Convergent extinction: a sample density d is sigma = d / L per metre with L the
   // reference's vertical step at its default 128 steps (thickness / 64), so that the two
   // modes agree to first order at the original's settings.

@@ -89,6 +89,8 @@ void visitCloudParams(CloudParams& c, V& v) {
   v.flag("debug_no_curl", c.debug_no_curl);
   v.intersection("sphere_intersection", c.sphere_intersection);
   v.integration("integration", c.integration);
+  v.flag("big_steps", c.big_steps);
+  v.num("early_termination", c.early_termination, 0, 1);
 }
 
 const char* jitterName(Jitter j) {
