@@ -138,6 +138,11 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     allocate.run([&] { plate.volumeAlpha.resize(full); });
     allocate.run([&] { plate.cloudDistance.resize(full); });
     allocate.run([&] { plate.samples.resize(full); });
+    if (terrain) {
+      allocate.run([&] { plate.beauty.resize(full * 4); });
+      allocate.run([&] { plate.depth.resize(full); });
+      allocate.run([&] { plate.cloudShadow.resize(full); });
+    }
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
       for (int t = r.begin(); t != r.end(); ++t) {
         const int tx0 = (t % tilesX) * tile, ty0 = (t / tilesX) * tile;

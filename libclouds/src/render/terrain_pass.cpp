@@ -48,6 +48,8 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
     : u_(u), skyDepth_(100.f * u.farPlane) {
   const auto t0 = std::chrono::steady_clock::now();
   terrain_ = Terrain::create(*scene.terrain, scene.baseDir, "terrain");
+  const float eye[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z};
+  cull_ = HorizonCull(terrain_->heightfield(), eye);
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // ---- cloud-shadow map over the terrain's footprint ------------------------------------
   const auto lo = terrain_->boundsMin(), hi = terrain_->boundsMax();
@@ -112,25 +114,30 @@ void TerrainPass::traceDepth(const void* selfPtr, int n, const float* dx, const 
                              float* depth) {
   const auto& self = *static_cast<const TerrainPass*>(selfPtr);
   const kernel::Vec3<float> o = self.u_.cameraPos;
-  float ox[Terrain::kMaxPacket], oy[Terrain::kMaxPacket], oz[Terrain::kMaxPacket];
-  bool any = false;
+  constexpr int P = Terrain::kMaxPacket;
+  float ox[P], oy[P], oz[P], lx[P], ly[P], lz[P];
+  int lane[P];
+  int live = 0;  // the rays that may hit, packed (over the horizon or off the box: sky)
   for (int k = 0; k < n; ++k) {
-    ox[k] = o.x, oy[k] = o.y, oz[k] = o.z;
-    any = any || self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]);
+    depth[k] = self.skyDepth_;
+    if (self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
+      continue;
+    ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
+    lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];
+    lane[live++] = k;
   }
-  if (!any) {  // the packet cannot reach the terrain's box (e.g. looking up from above it)
-    std::fill(depth, depth + n, self.skyDepth_);
-    return;
-  }
-  self.terrain_->intersect(n, ox, oy, oz, dx, dy, dz, depth, nullptr, nullptr, nullptr);
-  for (int k = 0; k < n; ++k)
-    if (!std::isfinite(depth[k])) depth[k] = self.skyDepth_;
+  if (live == 0) return;
+  float t[P];
+  self.terrain_->intersect(live, ox, oy, oz, lx, ly, lz, t, nullptr, nullptr, nullptr);
+  for (int k = 0; k < live; ++k)
+    if (std::isfinite(t[k])) depth[lane[k]] = t[k];
 }
+
 
 void TerrainPass::compose(const Scene& scene, Plate& plate) const {
   const int w = plate.width, h = plate.height;
   const size_t npx = size_t(w) * h;
-  plate.beauty.resize(npx * 4);
+  plate.beauty.resize(npx * 4);  // (no-ops where the renderer allocated them while the tiles ran)
   plate.depth.resize(npx);
   plate.cloudShadow.resize(npx);
   const CameraFrame cam = makeCameraFrame(scene.camera, w, h);
@@ -146,33 +153,57 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
     light.ambientColor[c] = skyFill[c] * ambientScale;
   }
   const bool transparent = scene.background.kind == BackgroundKind::None;
-  // Whole rows per query call: the terrain splits them into packets itself, and the shadow
-  // rays of a row are packed densely (Terrain::shadeGround).
+  // Whole rows per query call: the terrain splits them into packets itself. Only the rays
+  // that may hit are traced (the horizon cull), and only the hits are shaded, all packed
+  // densely (so are the shadow rays of a row: Terrain::shadeGround).
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<float> scratch(size_t(w) * 20);
+    std::vector<float> scratch(size_t(w) * 23);
+    std::vector<int> which(static_cast<size_t>(w));
     float* f = scratch.data();
-    float *ox = f, *oy = ox + w, *oz = oy + w, *dx = oz + w, *dy = dx + w, *dz = dy + w, *t = dz + w;
-    float *nx = t + w, *ny = nx + w, *nz = ny + w, *px = nz + w, *py = px + w, *pz = py + w, *tr = pz + w;
-    float *sr = tr + w, *sg = sr + w, *sb = sg + w, *r = sb + w, *g = r + w, *b = g + w;
+    float *sr = f, *sg = sr + w, *sb = sg + w, *t = sb + w;  // per pixel: sky colour, hit distance
+    float *ox = t + w, *oy = ox + w, *oz = oy + w, *dx = oz + w, *dy = dx + w, *dz = dy + w;  // packed
+    float *nx = dz + w, *ny = nx + w, *nz = ny + w, *px = nz + w, *py = px + w, *pz = py + w, *tr = pz + w;
+    float *hsr = tr + w, *hsg = hsr + w, *hsb = hsg + w, *r = hsb + w, *g = r + w;
+    float* b = g + w;
     for (int y = rows.begin(); y != rows.end(); ++y) {
+      int live = 0;
       for (int k = 0; k < w; ++k) {
         kernel::Vec3<float> d = kernel::cameraDirection(cam, (k + 0.5) / w, 1.0 - (y + 0.5) / h);
-        ox[k] = u.cameraPos.x, oy[k] = u.cameraPos.y, oz[k] = u.cameraPos.z;
-        dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
         kernel::Vec3<float> sky = skyColor(d);
         sr[k] = sky.x, sg[k] = sky.y, sb[k] = sky.z;
+        t[k] = 0.f;  // 0: a miss
+        if (cull_.surelyMisses(d.x, d.y, d.z)) continue;
+        ox[live] = u.cameraPos.x, oy[live] = u.cameraPos.y, oz[live] = u.cameraPos.z;
+        dx[live] = d.x, dy[live] = d.y, dz[live] = d.z;
+        which[size_t(live++)] = k;
       }
-      terrain_->intersect(w, ox, oy, oz, dx, dy, dz, t, nx, ny, nz);
-      for (int k = 0; k < w; ++k) {
-        const bool hit = std::isfinite(t[k]);
-        px[k] = ox[k] + dx[k] * (hit ? t[k] : 0.f);
-        py[k] = oy[k] + dy[k] * (hit ? t[k] : 0.f);
-        pz[k] = oz[k] + dz[k] * (hit ? t[k] : 0.f);
-        tr[k] = hit ? cloudShadow(px[k], pz[k]) : 0.f;  // 0: no shadow ray for a miss
-        if (!hit) t[k] = 0.f;
+      float* lt = px;  // (px is free until the hits are packed, below)
+      terrain_->intersect(live, ox, oy, oz, dx, dy, dz, lt, nx, ny, nz);
+      int hits = 0;
+      for (int k = 0; k < live; ++k) {
+        if (!std::isfinite(lt[k])) continue;
+        const int i = which[size_t(k)];
+        const float d = lt[k];
+        which[size_t(hits)] = i;
+        t[i] = d;
+        nx[hits] = nx[k], ny[hits] = ny[k], nz[hits] = nz[k];
+        ox[hits] = ox[k] + dx[k] * d;  // (ox, oy, oz become the hit points)
+        oy[hits] = oy[k] + dy[k] * d;
+        oz[hits] = oz[k] + dz[k] * d;
+        dx[hits] = d;  // (dx becomes the distance)
+        tr[hits] = cloudShadow(ox[hits], oz[hits]);
+        hsr[hits] = sr[i], hsg[hits] = sg[i], hsb[hits] = sb[i];
+        ++hits;
       }
-      Terrain::GroundRays rays{px, py, pz, nx, ny, nz, t, tr, sr, sg, sb};
-      terrain_->shadeGround(w, rays, light, r, g, b);
+      Terrain::GroundRays rays{ox, oy, oz, nx, ny, nz, dx, tr, hsr, hsg, hsb};
+      terrain_->shadeGround(hits, rays, light, r, g, b);
+      for (int k = 0; k < hits; ++k) {
+        const int i = which[size_t(k)];
+        sr[i] = r[k], sg[i] = g[k], sb[i] = b[k];  // the ground replaces the sky
+        px[k] = tr[k];
+      }
+      float* shadowOf = px;  // per hit, in hit order
+      int next = 0;
       for (int k = 0; k < w; ++k) {
         const size_t i = size_t(y) * w + k;
         const bool hit = t[k] > 0.f;
@@ -180,16 +211,15 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         // hold the plate out where the terrain is nearer than the first cloud sample
         if (hit && t[k] < plate.cloudDistance[i]) cloud[0] = cloud[1] = cloud[2] = cloud[3] = 0.f;
         float bg[3] = {sr[k], sg[k], sb[k]};
-        if (hit) bg[0] = r[k], bg[1] = g[k], bg[2] = b[k];
-        else if (scene.background.kind == BackgroundKind::Color)
+        if (!hit && scene.background.kind == BackgroundKind::Color)
           for (int c = 0; c < 3; ++c) bg[c] = scene.background.color[c];
-        else if (transparent)
+        else if (!hit && transparent)
           bg[0] = bg[1] = bg[2] = 0.f;
         float* out = &plate.beauty[i * 4];
         for (int c = 0; c < 3; ++c) out[c] = bg[c] * (1.f - cloud[3]) + cloud[c];
         out[3] = (transparent && !hit) ? cloud[3] : 1.f;
         plate.depth[i] = hit ? t[k] : skyDepth_;
-        plate.cloudShadow[i] = hit ? tr[k] : 1.f;
+        plate.cloudShadow[i] = hit ? shadowOf[next++] : 1.f;
       }
     }
   });

@@ -8,6 +8,7 @@
 #include "clouds/renderer.h"
 #include "kernel/types.h"
 #include "render/camera.h"
+#include "terrain/horizon_cull.h"
 
 namespace clouds {
 
@@ -56,6 +57,7 @@ class TerrainPass {
   const kernel::ShaderUniforms& u_;
   std::unique_ptr<Terrain> terrain_;
   ShadowMap shadow_;
+  HorizonCull cull_;  ///< primary rays (all from the camera) that surely pass over the terrain
   float skyDepth_;
   double buildSeconds_ = 0;
 };
