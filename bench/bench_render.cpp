@@ -42,6 +42,7 @@ constexpr double kTargetSimdSpeedup = 8.0;
 constexpr double kTargetDs2Seconds = 1.0;
 constexpr double kTargetDs1Seconds = 3.0;
 constexpr double kTargetPeakMiB = 200.0;
+constexpr double kTargetTraceShare = 0.10;  ///< issue: terrain tracing "well under 10%" of the plate
 
 // ---- texel fetches of one density() call (kernel/density.h, kernel/sampling.h) ---------------
 // weather: bilinear, 4 texels x 3 channels; shape: trilinear, 8 texels. The detail branch
@@ -153,6 +154,7 @@ clouds::Scene sceneOf(const Case& c) {
 struct Render {
   double seconds = 0;
   double densitySamples = 0;
+  clouds::RenderTimings timings;
 };
 Render renderOnce(const Case& c) {
   const clouds::Scene scene = sceneOf(c);
@@ -161,7 +163,7 @@ Render renderOnce(const Case& c) {
   clouds::Plate plate = clouds::renderPlate(scene, *fixture().textures, opt);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   benchmark::DoNotOptimize(plate.rgba.data());
-  return {s, plate.densitySamples};
+  return {s, plate.densitySamples, plate.timings};
 }
 
 // ---- references measured once per run ------------------------------------------------------------
@@ -193,6 +195,7 @@ struct Result {
   double peakMiB = 0;
   double baseMiB = 0;      ///< RSS when the case started (libraries, textures, retained heap)
   double peakAnonMiB = 0;  ///< peakMiB less the file-backed pages (shared libraries)
+  clouds::RenderTimings timings;  ///< mean stage times per plate (renderPlate's own clocks)
 };
 std::vector<Result> gResults;
 
@@ -223,14 +226,22 @@ void benchPlate(benchmark::State& state, const std::string& name, Case c, Extra 
   const double baseMiB = statusMiB("VmRSS:");
 
   double total = 0, best = 1e30, samples = 0;
+  clouds::RenderTimings stages;
   const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     const Render r = renderOnce(c);
     total += r.seconds;
     best = std::min(best, r.seconds);
     samples = r.densitySamples;
+    const clouds::RenderTimings& t = r.timings;
+    stages.terrainBuild += t.terrainBuild, stages.cloudShadowMap += t.cloudShadowMap, stages.clouds += t.clouds;
+    stages.upscale += t.upscale, stages.terrainCompose += t.terrainCompose, stages.traceCpu += t.traceCpu;
+    stages.rays = t.rays;
   }
   const double perPlate = total / double(state.iterations());
+  for (double* v : {&stages.terrainBuild, &stages.cloudShadowMap, &stages.clouds, &stages.upscale, &stages.terrainCompose,
+                    &stages.traceCpu})
+    *v /= double(state.iterations());
   // cores this process kept busy: below the thread count, other work shared the machine
   const double coresUsed = (processCpuSeconds() - cpu0) / total;
   const double peak = peakRssMiB();
@@ -259,8 +270,13 @@ void benchPlate(benchmark::State& state, const std::string& name, Case c, Extra 
         << ", " << scene.width / c.downsample << "x" << scene.height / c.downsample << " clouds"
         << (hwmReset ? "" : ", peak incl. bake");
   state.SetLabel(label.str());
+  if (c.terrain > 1) {
+    state.counters["terrain_s"] = stages.terrainBuild + stages.cloudShadowMap + stages.terrainCompose;
+    state.counters["trace_cpu_s"] = stages.traceCpu;
+    state.counters["Mrays"] = double(stages.rays) * 1e-6;
+  }
   gResults.push_back({name, c, perPlate, best, coresUsed, extra == Extra::None ? 0 : reference / perPlate, samples,
-                      cloudPixels, peak, baseMiB, peak - fileMiB});
+                      cloudPixels, peak, baseMiB, peak - fileMiB, stages});
 }
 
 /// Register one plate case with the common settings (wall time, milliseconds, fixed iterations).
@@ -359,6 +375,22 @@ void printReport(std::FILE* out) {
                 lo * 1e-9, hi * 1e-9, pct(lo), pct(hi), pct(loadsLo), pct(loadsHi));
   }
 
+  if (const Result* t = find("BM_Terrain/isa:auto/ds:2")) {
+    const clouds::RenderTimings& s = t->timings;
+    const double terrain = s.terrainBuild + s.cloudShadowMap + s.terrainCompose;
+    // the tracing's share of the plate: its CPU seconds over the plate's (wall x cores used)
+    const double share = s.traceCpu / (t->seconds * std::max(1e-9, t->coresUsed));
+    std::fprintf(out, "\n== terrain plate: where its %.3f s go (mean per plate, renderPlate's own clocks)\n", t->seconds);
+    std::fprintf(out, "   heightfield + BVH %.3f s, cloud-shadow map %.3f s, cloud tiles (with depth rays) %.3f s,\n"
+                "   upscale %.3f s, full-resolution pass (rays, ground shading, layers) %.3f s: terrain stages %.3f s\n",
+                s.terrainBuild, s.cloudShadowMap, s.clouds, s.upscale, s.terrainCompose, terrain);
+    std::fprintf(out, "   Embree queries: %.2f M rays (horizon-culled rays not counted), %.3f CPU s = %.1f%% of the\n"
+                "   plate's CPU time\n", double(s.rays) * 1e-6, s.traceCpu, 100 * share);
+    if (const Result* v = find("BM_TerrainView/no-terrain/ds:2"))
+      std::fprintf(out, "   the same view without terrain: %.3f s (the terrain adds %.3f s, %.0f%%)\n", v->seconds,
+                  t->seconds - v->seconds, 100 * (t->seconds - v->seconds) / t->seconds);
+  }
+
   std::fprintf(out, "\n== memory (VmHWM of each case, reset to the RSS at its start; MiB)\n");
   std::fprintf(out, "   %-32s %9s %9s %9s %9s\n", "case", "peak", "at start", "growth", "peak anon");
   for (const Result& r : gResults)
@@ -388,6 +420,11 @@ void printReport(std::FILE* out) {
   if (ds1)
     std::fprintf(out, "   1080p ds1 plate <= %.1f s:  %.3f s (%s)\n", kTargetDs1Seconds, ds1->seconds,
                 verdict(ds1->seconds <= kTargetDs1Seconds));
+  if (const Result* t = find("BM_Terrain/isa:auto/ds:2")) {
+    const double share = t->timings.traceCpu / (t->seconds * std::max(1e-9, t->coresUsed));
+    std::fprintf(out, "   terrain tracing < %.0f%% of the plate: %.1f%% (%s)\n", 100 * kTargetTraceShare, 100 * share,
+                verdict(share < kTargetTraceShare));
+  }
   const Result* worst = &gResults.front();
   for (const Result& r : gResults)
     if (r.peakMiB > worst->peakMiB) worst = &r;

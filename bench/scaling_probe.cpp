@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "clouds/renderer.h"
@@ -38,13 +39,22 @@ int main(int argc, char** argv) {
     clouds::RenderOptions o;
     o.threads = n;
     o.isa = isa;
-    std::vector<double> times;
-    for (int r = 0; r < repeats; ++r) times.push_back(clouds::renderPlate(scene, *textures, o).renderSeconds);
-    std::sort(times.begin(), times.end());
-    const double med = times[times.size() / 2];
+    std::vector<std::pair<double, clouds::RenderTimings>> runs;
+    for (int r = 0; r < repeats; ++r) {
+      const clouds::Plate p = clouds::renderPlate(scene, *textures, o);
+      runs.emplace_back(p.renderSeconds, p.timings);
+    }
+    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const double med = runs[runs.size() / 2].first;
     if (n == threads.front()) t1 = med * n;  // normalise to one thread
-    std::printf("threads %2d  median %.4f s  (min %.4f)  speedup %.2fx  efficiency %.0f%%\n", n, med, times.front(),
+    std::printf("threads %2d  median %.4f s  (min %.4f)  speedup %.2fx  efficiency %.0f%%\n", n, med, runs.front().first,
                 t1 / med, 100.0 * t1 / med / n);
+    const clouds::RenderTimings& t = runs[runs.size() / 2].second;  // the median run's stages
+    std::printf("           setup %.4f  clouds %.4f  upscale %.4f", t.setup, t.clouds, t.upscale);
+    if (scene.terrain)
+      std::printf("  terrain build %.4f  shadow map %.4f  full-res pass %.4f  trace %.4f CPU s (%.2f M rays)",
+                  t.terrainBuild, t.cloudShadowMap, t.terrainCompose, t.traceCpu, double(t.rays) * 1e-6);
+    std::printf("\n");
   }
   return 0;
 }

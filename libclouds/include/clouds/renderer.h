@@ -32,6 +32,7 @@ struct RenderOptions {
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).
 struct RenderTimings {
+  double setup = 0;           ///< uniforms, the kernels' texture layouts, the march plan (serial)
   double terrainBuild = 0;    ///< heightfield (file or procedural) and its Embree BVH
   double cloudShadowMap = 0;  ///< the terrain's cloud-shadow map
   double clouds = 0;          ///< the cloud image's tiles (with a terrain, their depth rays included)

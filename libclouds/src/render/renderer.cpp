@@ -57,20 +57,30 @@ void upscaleBilinear(const Buffer& src, int sw, int sh, int ch, std::vector<floa
     });
     return;
   }
+  // The columns' taps and weights are the same for every row: computed once (the same
+  // float operations as per pixel, so the same bits).
+  struct Tap {
+    int x0, x1;
+    float t;
+  };
+  std::vector<Tap> taps(static_cast<size_t>(dw));
+  for (int x = 0; x < dw; ++x) {
+    float fx = (float(x) + 0.5f) / float(dw) * float(sw) - 0.5f;
+    int ix = int(std::floor(fx));
+    taps[size_t(x)] = {std::clamp(ix, 0, sw - 1) * ch, std::clamp(ix + 1, 0, sw - 1) * ch, fx - float(ix)};
+  }
   tbb::parallel_for(0, dh, [&](int y) {
     float fy = (float(y) + 0.5f) / float(dh) * float(sh) - 0.5f;
     int iy = int(std::floor(fy));
     float ty = fy - float(iy);
-    int y0 = std::clamp(iy, 0, sh - 1), y1 = std::clamp(iy + 1, 0, sh - 1);
+    const float* r0 = &src[size_t(std::clamp(iy, 0, sh - 1)) * sw * ch];
+    const float* r1 = &src[size_t(std::clamp(iy + 1, 0, sh - 1)) * sw * ch];
+    float* out = &dst[size_t(y) * dw * ch];
     for (int x = 0; x < dw; ++x) {
-      float fx = (float(x) + 0.5f) / float(dw) * float(sw) - 0.5f;
-      int ix = int(std::floor(fx));
-      float tx = fx - float(ix);
-      int x0 = std::clamp(ix, 0, sw - 1), x1 = std::clamp(ix + 1, 0, sw - 1);
+      const Tap& k = taps[size_t(x)];
       for (int c = 0; c < ch; ++c) {
-        auto at = [&](int xx, int yy) { return src[(size_t(yy) * sw + xx) * ch + c]; };
-        float a = kernel::lerp(at(x0, y0), at(x1, y0), tx), b = kernel::lerp(at(x0, y1), at(x1, y1), tx);
-        dst[(size_t(y) * dw + x) * ch + c] = kernel::lerp(a, b, ty);
+        float a = kernel::lerp(r0[k.x0 + c], r0[k.x1 + c], k.t), b = kernel::lerp(r1[k.x0 + c], r1[k.x1 + c], k.t);
+        out[x * ch + c] = kernel::lerp(a, b, ty);
       }
     }
   });
@@ -79,9 +89,12 @@ void upscaleBilinear(const Buffer& src, int sw, int sh, int ch, std::vector<floa
 /// Nearest upscale, for AOVs where interpolation means nothing (distances, counts).
 void upscaleNearest(const Buffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
   dst.resize(size_t(dw) * dh);
+  std::vector<int> column(static_cast<size_t>(dw));
+  for (int x = 0; x < dw; ++x) column[size_t(x)] = std::min(sw - 1, int(int64_t(x) * sw / dw));
   tbb::parallel_for(0, dh, [&](int y) {
-    int sy = std::min(sh - 1, int(int64_t(y) * sh / dh));
-    for (int x = 0; x < dw; ++x) dst[size_t(y) * dw + x] = src[size_t(sy) * sw + std::min(sw - 1, int(int64_t(x) * sw / dw))];
+    const float* row = &src[size_t(std::min(sh - 1, int(int64_t(y) * sh / dh))) * sw];
+    float* out = &dst[size_t(y) * dw];
+    for (int x = 0; x < dw; ++x) out[x] = row[column[size_t(x)]];
   });
 }
 
@@ -123,6 +136,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     t = now;
     return s;
   };
+  timings.setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   auto work = [&] {
     auto t = std::chrono::steady_clock::now();
     if (scene.terrain) {
