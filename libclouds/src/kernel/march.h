@@ -160,6 +160,39 @@ inline Vec4<typename L::F> highClouds(const ShaderUniforms& u, const ShaderTextu
 }
 
 /// The whole fragment: ray set-up (§3), march (§4), high layer (§6) and combining (§7).
+/// Where the march of rays rd runs: from rs to re, on the lanes `live`.
+template <class L>
+struct LayerSpan {
+  Vec3<typename L::F> rs, re;
+  typename L::M live;
+  bool above;  ///< the camera is above the layer (the march starts at its top)
+};
+
+/// The march span of shadePixel: below, inside or above the layer, a uniform choice since
+/// the camera is one point. From below, lanes whose ray meets the layer's base below the
+/// horizon are dropped from `valid`: their whole result is 0, whatever the scene depth
+/// (the tile kernel traces no depth ray for them).
+template <class L>
+inline LayerSpan<L> layerSpan(const ShaderUniforms& u, const Vec3<typename L::F>& rd, typename L::M valid) {
+  using F = typename L::F;
+  const Vec3<F> ro = splat3<F>(u.cameraPos);
+  const float rIn = u.sphereSize + u.cloudHeightMin, rOut = u.sphereSize + u.cloudHeightMax;
+  const float camDist = distance(u.cameraPos, u.planetCenter);
+  LayerSpan<L> s{ro, ro, valid, false};
+  if (!u.allowInClouds || camDist < rIn) {
+    s.rs = shellHit<L>(u, ro, rd, rIn, u.cloudHeightMin);
+    s.live = andNot(valid, s.rs.y < F(u.zeroPoint.y));  // below the horizon: the whole result is 0
+    s.re = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
+  } else if (camDist > rOut) {
+    s.rs = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
+    s.re = s.rs + rd * u.farPlane;
+    s.above = true;
+  } else {
+    s.re = ro + rd * u.farPlane;
+  }
+  return s;
+}
+
 template <class L>
 inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
                                const MarchPlan& plan = {}, DeferredLight<L>* deferred = nullptr) {
@@ -167,7 +200,6 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
   using M = typename L::M;
   const Vec3<F> ro = splat3<F>(u.cameraPos);
   const Vec3<F>& rd = in.rd;
-  const float rIn = u.sphereSize + u.cloudHeightMin, rOut = u.sphereSize + u.cloudHeightMax;
   RayOutput<L> out;
   Vec4<F> zero{F(0.f), F(0.f), F(0.f), F(0.f)};
   out.rgba = zero;
@@ -175,23 +207,11 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
   out.firstHit = F(100.f * u.farPlane);
   out.samples = F(0.f);
 
-  // below / inside / above the layer; a uniform choice since the camera is one point
-  Vec3<F> rs, re;
-  M live = in.valid;
-  bool above = false;
-  const float camDist = distance(u.cameraPos, u.planetCenter);
-  if (!u.allowInClouds || camDist < rIn) {
-    rs = shellHit<L>(u, ro, rd, rIn, u.cloudHeightMin);
-    live = andNot(live, rs.y < F(u.zeroPoint.y));  // below the horizon: the whole result is 0
-    re = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
-  } else if (camDist > rOut) {
-    rs = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
-    re = rs + rd * u.farPlane;
-    above = true;
-  } else {
-    rs = ro;
-    re = ro + rd * u.farPlane;
-  }
+  const LayerSpan<L> span = layerSpan<L>(u, rd, in.valid);
+  Vec3<F> rs = span.rs;
+  const Vec3<F>& re = span.re;
+  const M live = span.live;
+  const bool above = span.above;
   if (none(live)) return out;
   F steps = lerp(F(u.steps), F(u.steps * 0.5f), rd.y);
   F stepSize = distance(re, rs) / steps;

@@ -17,6 +17,8 @@
 #include <memory>
 #include <cmath>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include "kernel/gpu_math.h"
 #include "kernel/uniforms.h"
@@ -98,6 +100,22 @@ void upscaleNearest(const Buffer& src, int sw, int sh, std::vector<float>& dst, 
   });
 }
 
+/// The tiles, costliest first by a cheap estimate: rays near the horizontal cross the
+/// most layer (their march is longest, SHADER.md 4: steps = lerp(steps, steps/2, rd.y)),
+/// so tiles are ordered by |rd.y| of their centre ray, ties by index.
+std::vector<int> tileOrder(const CameraFrame& camera, int width, int height, int tile, int tilesX, int tilesY) {
+  std::vector<std::pair<float, int>> keyed(size_t(tilesX) * tilesY);
+  for (int t = 0; t < tilesX * tilesY; ++t) {
+    const int x0 = (t % tilesX) * tile, y0 = (t / tilesX) * tile;
+    const double cx = 0.5 * (x0 + std::min(x0 + tile, width)), cy = 0.5 * (y0 + std::min(y0 + tile, height));
+    keyed[size_t(t)] = {std::fabs(kernel::cameraDirection(camera, cx / width, 1.0 - cy / height).y), t};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> order(keyed.size());
+  for (size_t k = 0; k < keyed.size(); ++k) order[k] = keyed[k].second;
+  return order;
+}
+
 }  // namespace
 
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options) {
@@ -157,8 +175,14 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
       allocate.run([&] { plate.depth.resize(full); });
       allocate.run([&] { plate.cloudShadow.resize(full); });
     }
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int t = r.begin(); t != r.end(); ++t) {
+    // Every worker takes the next tile of the costliest-first order until none is left, so
+    // that the last tiles to finish are cheap ones and no core waits on a long horizon
+    // tile at the end (the tiles are independent: the order changes no bit).
+    const std::vector<int> order = tileOrder(job.camera, img.width, img.height, tile, tilesX, tilesY);
+    std::atomic<int> next{0};
+    tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
+      for (int k = next++; k < tiles; k = next++) {
+        const int t = order[size_t(k)];
         const int tx0 = (t % tilesX) * tile, ty0 = (t / tilesX) * tile;
         renderTile(job, tx0, ty0, std::min(tx0 + tile, img.width), std::min(ty0 + tile, img.height));
         const int d = ++done;

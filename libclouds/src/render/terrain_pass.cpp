@@ -111,16 +111,16 @@ float TerrainPass::cloudShadow(float x, float z) const {
 }
 
 void TerrainPass::traceDepth(const void* selfPtr, int n, const float* dx, const float* dy, const float* dz,
-                             float* depth) {
+                             const bool* needed, float* depth) {
   const auto& self = *static_cast<const TerrainPass*>(selfPtr);
   const kernel::Vec3<float> o = self.u_.cameraPos;
   constexpr int P = Terrain::kMaxPacket;
   float ox[P], oy[P], oz[P], lx[P], ly[P], lz[P];
   int lane[P];
-  int live = 0;  // the rays that may hit, packed (over the horizon or off the box: sky)
+  int live = 0;  // the needed rays that may hit, packed (over the horizon or off the box: sky)
   for (int k = 0; k < n; ++k) {
     depth[k] = self.skyDepth_;
-    if (self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
+    if (!needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
       continue;
     ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
     lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];

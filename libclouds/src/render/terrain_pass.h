@@ -23,7 +23,8 @@ class TerrainPass {
   ~TerrainPass();
 
   /// DepthFunction of the tile kernel: terrain hit distance, or 100 * far_plane.
-  static void traceDepth(const void* self, int n, const float* dx, const float* dy, const float* dz, float* depth);
+  static void traceDepth(const void* self, int n, const float* dx, const float* dy, const float* dz,
+                         const bool* needed, float* depth);
 
   /// Fill plate.beauty, plate.depth, plate.cloudShadow and hold the cloud plate out where
   /// the terrain lies in front of the first cloud sample.

@@ -8,9 +8,10 @@
 namespace clouds {
 
 /// Depth of n primary rays from the camera (directions as arrays), written to depth[]:
-/// the distance to the first opaque surface, 100 * far_plane where there is none.
+/// the distance to the first opaque surface, 100 * far_plane where there is none. Lanes
+/// with needed[k] false may get any value (their march result does not depend on it).
 using DepthFunction = void (*)(const void* context, int n, const float* dx, const float* dy, const float* dz,
-                               float* depth);
+                               const bool* needed, float* depth);
 
 struct TileJob {
   const kernel::ShaderUniforms* uniforms;

@@ -65,14 +65,19 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       }
       RayInput<L> in;
       in.rd = {loadLanes<L>(rdx), loadLanes<L>(rdy), loadLanes<L>(rdz)};
+      in.valid = laneMask<L>(live);
       if (job.depth) {
+        // the terrain (one packet), for the lanes whose result can depend on it
         alignas(64) float depth[W];
-        job.depth(job.depthContext, W, rdx, rdy, rdz, depth);  // the terrain (one packet)
+        alignas(64) float needed[W];
+        storeLanes(select(layerSpan<L>(u, in.rd, in.valid).live, F(1.f), F(0.f)), needed);
+        bool need[W];
+        for (int j = 0; j < W; ++j) need[j] = needed[j] != 0.f;
+        job.depth(job.depthContext, W, rdx, rdy, rdz, need, depth);
         in.depth = loadLanes<L>(depth);
       } else {
         in.depth = F(skyDepth);
       }
-      in.valid = laneMask<L>(live);
       for (int f = 0; f < job.frames; ++f) {
         const FrameJitter fj = frameJitter(job.seed, f);
         for (int j = 0; j < W; ++j) {
