@@ -8,7 +8,8 @@
 Left panel: every point (one marker per scene, colour per integration mode), the original
 default of each scene as a black-edged star. Right panel: each configuration averaged over the
 scenes (time: geometric mean of time / the scene's default time; error: mean of the metric),
-one marker per parameter family (downsample x jitter frames, light variants), the Pareto front
+one marker per parameter family (downsample x jitter frames, light variants, the march's big
+steps / early termination switches; the exact references are ds1 jitter off), the Pareto front
 as a line, the default and the preset (when named) highlighted. Both axes log.
 """
 import argparse
@@ -30,6 +31,10 @@ def label(r):
         s += " slow"
     if r["random_unit_sphere"] == "1":
         s += " rus"
+    if r.get("big_steps", "1") == "0":
+        s += " nobig"
+    if r.get("early_termination", "0.99") != "0.99":
+        s += f" et{r['early_termination']}"
     if r["family"] == "preset":
         s += " (preset file)"
     return s
@@ -39,10 +44,12 @@ def family(r):
     """parameter family: the downsample (marker) and whether jitter is on (filled) or off (hollow)."""
     if r["family"] == "light":
         return "light cone variants"
+    if r["family"] == "shortcut":
+        return "march shortcut switches"
     return f"ds{r['downsample']} " + ("jitter off" if r["jitter"] == "off" else "blue jitter x1..8")
 
 
-FAMILY_MARKERS = {"ds1": "o", "ds2": "s", "ds4": "^", "light": "D"}
+FAMILY_MARKERS = {"ds1": "o", "ds2": "s", "ds4": "^", "light": "D", "march": "P"}
 
 
 def pareto(points):
@@ -107,7 +114,7 @@ def main():
         pts.append((tr, max(err, floor), rs[0]))
     fams = sorted({family(p[2]) for p in pts})
     for f in fams:
-        mk = FAMILY_MARKERS[f.split()[0] if f.startswith("ds") else "light"]
+        mk = FAMILY_MARKERS[f.split()[0] if f.startswith("ds") or f.startswith("march") else "light"]
         for mode, col in colours.items():
             sel = [p for p in pts if family(p[2]) == f and p[2]["mode"] == mode]
             if sel:

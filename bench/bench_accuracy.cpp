@@ -1,20 +1,23 @@
 // Time-vs-error benchmark of the cloud plate (issue 6, sections 1-2): what each shortcut of
 // the original (low resolution + upscale, jitter with N accumulated frames, the light cone
-// variants, the step count itself) costs in error and saves in time, in both integration
-// modes, on six scenes built from defaultScene(). See bench/ACCURACY.md.
+// variants, the march's big steps and early termination, the step count itself) costs in error
+// and saves in time, in both integration modes, on six scenes built from defaultScene(). See
+// bench/ACCURACY.md.
 //
 // A plain main() (no Google Benchmark registrations): every point is rendered `--runs` times
-// (default 3) with the default RenderOptions (all cores), the median wall time is kept and the
+// (default 3) with the default RenderOptions (all cores), the median wall time (and the median
+// process CPU time, which other work on a shared machine moves far less) is kept and the
 // last plate is compared with check.h's comparePlates (RMSE, relMSE, max abs of premultiplied
-// RGBA; mean LDR-FLIP over the flat sky) against three references:
-//   own    - the point's own-mode reference: reference mode: the same step count at
-//            downsample 1, jitter off, 1 frame, default light (the "exact" render of that step
-//            count as far as the API can switch shortcuts off); convergent mode: 256 steps,
-//            downsample 1, jitter off, 1 frame, default light.
-//   common - one reference for every point of a scene: convergent, 256 steps, downsample 1,
-//            jitter off, 1 frame, default light (the converged integral; used for the verdict).
-//   orig   - the original default's own exact render: reference mode, 128 steps, downsample 1,
-//            jitter off, 1 frame, default light.
+// RGBA; mean LDR-FLIP over the flat sky) against three references, all "exact" renders
+// (family "exact": downsample 1, jitter off, 1 frame, default light, big_steps false,
+// early_termination 1, so no shortcut of the march is left):
+//   own    - the point's own-mode reference: reference mode: the exact render of the same step
+//            count; convergent mode: the exact render at 256 steps.
+//   common - one reference for every point of a scene: convergent, 256 steps, exact (the
+//            converged integral; used for the verdict).
+//   orig   - the original default's exact render: reference mode, 128 steps, exact.
+// and, where it is swept, against the point's twin with big_steps false and early_termination 1
+// and every other setting the same ("short": the error of the two march shortcuts alone).
 // Writes DIR/accuracy.csv (every point), DIR/accuracy.md (summary tables) and prints them.
 //
 //   bench_accuracy [--out DIR] [--size WxH] [--runs N] [--quick] [--scenes a,b,...] [--match s1,s2,...]
@@ -34,6 +37,8 @@
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "clouds/check.h"
 #include "clouds/renderer.h"
@@ -95,17 +100,29 @@ std::vector<NamedScene> makeScenes(int w, int h) {
 
 struct Config {
   Integration mode = Integration::Reference;
-  std::string family;  // "grid" or "light"
+  std::string family;  // "grid", "fine", "light", "exact", "shortcut" or "preset"
   int steps = 128, downsample = 2;
   Jitter jitter = Jitter::Blue;
   int frames = 1;
   bool slow = false, rus = false;
+  bool bigSteps = true;            // clouds.big_steps
+  float earlyTermination = 0.99f;  // clouds.early_termination
 
-  auto key() const { return std::make_tuple(int(mode), family, steps, downsample, int(jitter), frames, slow, rus); }
-  bool operator<(const Config& o) const { return key() < o.key(); }
+  // the render's settings; the family is only where the point came from
+  auto settings() const {
+    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, bigSteps, earlyTermination);
+  }
+  // the same settings with both march shortcuts off (the "short" twin)
+  auto twinSettings() const {
+    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, false, 1.f);
+  }
+  bool operator<(const Config& o) const { return settings() < o.settings(); }
+  bool shortcutsOff() const { return !bigSteps && earlyTermination == 1.f; }
+  // an exact render: the references are these (ds1, jitter off, default light, no march shortcut)
+  bool isExact() const { return downsample == 1 && jitter == Jitter::Off && !slow && !rus && shortcutsOff(); }
   bool isDefault() const {
     return mode == Integration::Reference && steps == 128 && downsample == 2 && jitter == Jitter::Blue &&
-           frames == 1 && !slow && !rus;
+           frames == 1 && !slow && !rus && bigSteps && earlyTermination == 0.99f;
   }
   std::string modeName() const { return mode == Integration::Reference ? "reference" : "convergent"; }
   std::string jitterName() const { return jitter == Jitter::Off ? "off" : jitter == Jitter::Blue ? "blue" : "white"; }
@@ -115,6 +132,12 @@ struct Config {
     if (jitter != Jitter::Off) o << "x" << frames;
     if (slow) o << " slow";
     if (rus) o << " rus";
+    if (!bigSteps) o << " nobig";
+    if (earlyTermination != 0.99f) {
+      char b[32];
+      std::snprintf(b, sizeof b, " et%g", double(earlyTermination));
+      o << b;
+    }
     if (family == "preset") o << " (preset file)";
     return o.str();
   }
@@ -153,7 +176,8 @@ std::vector<Config> makeConfigs(bool quick) {
         c.jitter = j;
         cs.push_back(c);
       }
-  // light cone variants: at the default's ds2 + blue x1 and at the exact ds1 + off
+  // light cone variants: at the default's ds2 + blue x1 and at the exact ds1 + off (no march
+  // shortcut either, so that their own error in reference mode is the light's alone)
   for (Integration m : {Integration::Reference, Integration::Convergent})
     for (int s : {32, 64, 128})
       for (auto [ds, j] : {std::pair{2, Jitter::Blue}, std::pair{1, Jitter::Off}})
@@ -168,17 +192,54 @@ std::vector<Config> makeConfigs(bool quick) {
           c.frames = 1;
           c.slow = slow;
           c.rus = rus;
+          if (ds == 1) c.bigSteps = false, c.earlyTermination = 1.f;  // exact apart from the light
           cs.push_back(c);
         }
-  // references first: every ds1/off/default-light point, so later points find them
-  // (convergent 256 and reference 128, the common and orig references, before everything)
+  // the exact renders, both modes, every grid step count: the own references of reference
+  // mode, the common reference (convergent 256) and the convergence tables
+  for (Integration m : {Integration::Reference, Integration::Convergent})
+    for (int s : steps) {
+      Config c;
+      c.mode = m;
+      c.family = "exact";
+      c.steps = s;
+      c.downsample = 1;
+      c.jitter = Jitter::Off;
+      c.bigSteps = false;
+      c.earlyTermination = 1.f;
+      cs.push_back(c);
+    }
+  // the march shortcuts: big steps on/off x early termination 0.9 / 0.99 / 1, at reference
+  // 128 steps ds1 off and ds2 blue x1 (the default) and at convergent 64 steps ds2 off
+  for (auto [m, s, ds, j] : {std::tuple{Integration::Reference, 128, 1, Jitter::Off},
+                             std::tuple{Integration::Reference, 128, 2, Jitter::Blue},
+                             std::tuple{Integration::Convergent, 64, 2, Jitter::Off}})
+    for (bool big : {true, false})
+      for (float et : {0.9f, 0.99f, 1.f}) {
+        Config c;
+        c.mode = m;
+        c.family = "shortcut";
+        c.steps = s;
+        c.downsample = ds;
+        c.jitter = j;
+        c.bigSteps = big;
+        c.earlyTermination = et;
+        cs.push_back(c);
+      }
+  // references first, so later points find them: the common (convergent 256) and orig
+  // (reference 128) exact renders, the other exact ones, then the shortcut-free twins
   auto rank = [](const Config& c) {
-    if (!(c.family == "grid" && c.downsample == 1 && c.jitter == Jitter::Off)) return 3;
-    if (c.mode == Integration::Convergent && c.steps == 256) return 0;
-    if (c.mode == Integration::Reference && c.steps == 128) return 1;
-    return 2;
+    if (c.isExact() && c.mode == Integration::Convergent && c.steps == 256) return 0;
+    if (c.isExact() && c.mode == Integration::Reference && c.steps == 128) return 1;
+    if (c.isExact()) return 2;
+    if (c.shortcutsOff()) return 3;
+    return 4;
   };
   std::stable_sort(cs.begin(), cs.end(), [&](const Config& a, const Config& b) { return rank(a) < rank(b); });
+  // one point per setting (the shortcut family repeats the grid's default-switch points and an
+  // exact one): the first family named keeps it
+  std::set<Config> seen;
+  std::erase_if(cs, [&](const Config& c) { return !seen.insert(c).second; });
   return cs;
 }
 
@@ -194,14 +255,25 @@ Err compare(const CheckPlate& ref, const CheckPlate& cand) {
 struct Row {
   std::string scene;
   Config cfg;
-  double time = 0, tmin = 0, tmax = 0, samplesPerPx = 0;
+  double time = 0, tmin = 0, tmax = 0, cpu = 0, samplesPerPx = 0;
   Err own, common, orig;
+  Err shortcut{NAN, NAN, NAN, NAN};  // against the twin without march shortcuts, where swept
+  double twinTime = NAN, twinCpu = NAN, twinSamplesPerPx = NAN;
 };
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// CPU seconds of the whole process (every render thread), user + system: on a machine shared
+// with other work this moves much less than the wall time does
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 fs::path defaultOutDir() {
@@ -277,20 +349,30 @@ int main(int argc, char** argv) {
     c.frames = pc.temporal ? pc.frames : 1;
     c.slow = pc.slow_lighting;
     c.rus = pc.random_unit_sphere;
+    c.bigSteps = pc.big_steps;
+    c.earlyTermination = pc.early_termination;
     configs.push_back(c);
     std::printf("preset %s: %s\n", pf.string().c_str(), c.label().c_str());
   }
-  if (!match.empty())
-    std::erase_if(configs, [&](const Config& c) {
+  if (!match.empty()) {
+    auto kept = [&](const Config& c) {
       // the common and orig references and the default always run
-      if (c.family == "grid" && c.downsample == 1 && c.jitter == Jitter::Off &&
-          ((c.mode == Integration::Convergent && c.steps == 256) || (c.mode == Integration::Reference && c.steps == 128)))
-        return false;
-      if (c.isDefault() || c.family == "preset") return false;
+      if (c.isExact() && ((c.mode == Integration::Convergent && c.steps == 256) ||
+                          (c.mode == Integration::Reference && c.steps == 128)))
+        return true;
+      if (c.isDefault() || c.family == "preset") return true;
       for (const auto& m : match)
-        if (c.label().find(m) != std::string::npos) return false;
-      return true;
+        if (c.label().find(m) != std::string::npos) return true;
+      return false;
+    };
+    // and the own reference of every kept reference-mode point
+    std::set<int> ownSteps;
+    for (const Config& c : configs)
+      if (kept(c) && c.mode == Integration::Reference) ownSteps.insert(c.steps);
+    std::erase_if(configs, [&](const Config& c) {
+      return !kept(c) && !(c.isExact() && c.mode == Integration::Reference && ownSteps.count(c.steps));
     });
+  }
   const auto textures = loadTextures(scenes.front().scene);
   std::printf("bench_accuracy: %dx%d, %zu configs x %zu scenes, %d runs each, out %s\n", W, H, configs.size(),
               only.empty() ? scenes.size() : only.size(), runs, outDir.string().c_str());
@@ -299,9 +381,10 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& ns : scenes) {
     if (!only.empty() && !only.count(ns.name)) continue;
-    std::map<std::pair<int, int>, CheckPlate> refs;  // (mode, steps) -> ds1 / off / default light
+    std::map<std::pair<int, int>, CheckPlate> refs;  // (mode, steps) -> the exact render
+    std::map<decltype(Config{}.settings()), std::pair<size_t, CheckPlate>> twins;  // shortcut-free plates by settings
     std::vector<std::pair<size_t, CheckPlate>> pending;
-    for (const Config& c : configs) {
+    auto sceneOf = [&](const Config& c) {
       Scene s = ns.scene;
       s.clouds.integration = c.mode;
       s.clouds.steps = c.steps;
@@ -311,25 +394,55 @@ int main(int argc, char** argv) {
       s.clouds.frames = c.frames;
       s.clouds.slow_lighting = c.slow;
       s.clouds.random_unit_sphere = c.rus;
-      std::vector<double> times;
-      Plate plate;
-      for (int r = 0; r < runs; ++r) {
-        const auto a = std::chrono::steady_clock::now();
-        plate = renderPlate(s, *textures);
-        times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-      }
+      s.clouds.big_steps = c.bigSteps;
+      s.clouds.early_termination = c.earlyTermination;
+      return s;
+    };
+    // The runs of a point are spread over `runs` passes through the scene's configs, so that
+    // other work on a shared machine slows every config alike rather than a few in a row.
+    std::vector<std::vector<double>> times(configs.size()), cpus(configs.size());
+    auto timedRender = [&](size_t k, const Scene& s) {
+      const double c0 = processCpuSeconds();
+      const auto a = std::chrono::steady_clock::now();
+      Plate plate = renderPlate(s, *textures);
+      times[k].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      cpus[k].push_back(processCpuSeconds() - c0);
+      return plate;
+    };
+    for (int r = 1; r < runs; ++r)
+      for (size_t k = 0; k < configs.size(); ++k) timedRender(k, sceneOf(configs[k]));
+    for (size_t k = 0; k < configs.size(); ++k) {  // the last pass keeps the plates
+      const Config& c = configs[k];
+      const Scene s = sceneOf(c);
+      Plate plate = timedRender(k, s);
       CheckPlate cp{plate.width, plate.height, std::move(plate.rgba), s.camera};
       double samples = 0;
       for (float v : plate.samples) samples += v;
       Row row;
       row.scene = ns.name;
       row.cfg = c;
-      row.time = median(times);
-      row.tmin = *std::min_element(times.begin(), times.end());
-      row.tmax = *std::max_element(times.begin(), times.end());
+      row.time = median(times[k]);
+      row.tmin = *std::min_element(times[k].begin(), times[k].end());
+      row.tmax = *std::max_element(times[k].begin(), times[k].end());
+      row.cpu = median(cpus[k]);
       row.samplesPerPx = plate.samples.empty() ? 0 : samples / double(plate.samples.size());
-      if (c.family == "grid" && c.downsample == 1 && c.jitter == Jitter::Off) refs[{int(c.mode), c.steps}] = cp;
+      if (c.isExact()) refs[{int(c.mode), c.steps}] = cp;
+      // the march shortcuts alone: against the same settings with both switched off (rendered
+      // earlier: the shortcut-free points come first)
+      if (auto t = twins.find(c.twinSettings()); t != twins.end()) {
+        row.shortcut = compare(t->second.second, cp);
+        row.twinTime = rows[t->second.first].time;
+        row.twinCpu = rows[t->second.first].cpu;
+        row.twinSamplesPerPx = rows[t->second.first].samplesPerPx;
+      }
       rows.push_back(row);
+      if (c.shortcutsOff()) {
+        twins[c.settings()] = {rows.size() - 1, cp};
+        rows.back().shortcut = {0, 0, 0, 0};
+        rows.back().twinTime = row.time;
+        rows.back().twinCpu = row.cpu;
+        rows.back().twinSamplesPerPx = row.samplesPerPx;
+      }
       pending.emplace_back(rows.size() - 1, std::move(cp));
       // compare once the references are there (the first two points are the common and orig ones)
       const std::pair<int, int> kc{int(Integration::Convergent), 256}, ko{int(Integration::Reference), 128};
@@ -354,21 +467,23 @@ int main(int argc, char** argv) {
   // ---- CSV ----------------------------------------------------------------------------------
   {
     std::ofstream csv(outDir / "accuracy.csv");
-    csv << "scene,mode,family,steps,downsample,jitter,frames,slow_lighting,random_unit_sphere,is_default,"
-           "time_s,time_min_s,time_max_s,samples_per_px,"
+    csv << "scene,mode,family,steps,downsample,jitter,frames,slow_lighting,random_unit_sphere,big_steps,"
+           "early_termination,is_default,time_s,time_min_s,time_max_s,cpu_s,samples_per_px,"
            "own_rmse,own_relmse,own_maxabs,own_flip,common_rmse,common_relmse,common_maxabs,common_flip,"
-           "orig_rmse,orig_relmse,orig_maxabs,orig_flip,width,height\n";
+           "orig_rmse,orig_relmse,orig_maxabs,orig_flip,short_rmse,short_relmse,short_maxabs,short_flip,"
+           "twin_time_s,twin_cpu_s,width,height\n";
     char b[1024];
     for (const Row& r : rows) {
       const Config& c = r.cfg;
       std::snprintf(b, sizeof b,
-                    "%s,%s,%s,%d,%d,%s,%d,%d,%d,%d,%.6f,%.6f,%.6f,%.2f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,"
-                    "%.6e,%.6e,%.6e,%.6e,%d,%d\n",
+                    "%s,%s,%s,%d,%d,%s,%d,%d,%d,%d,%g,%d,%.6f,%.6f,%.6f,%.6f,%.2f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,"
+                    "%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d,%d\n",
                     r.scene.c_str(), c.modeName().c_str(), c.family.c_str(), c.steps, c.downsample,
-                    c.jitterName().c_str(), c.frames, int(c.slow), int(c.rus), int(c.isDefault()), r.time, r.tmin,
-                    r.tmax, r.samplesPerPx, r.own.rmse, r.own.relMse, r.own.maxAbs, r.own.flip, r.common.rmse,
-                    r.common.relMse, r.common.maxAbs, r.common.flip, r.orig.rmse, r.orig.relMse, r.orig.maxAbs,
-                    r.orig.flip, W, H);
+                    c.jitterName().c_str(), c.frames, int(c.slow), int(c.rus), int(c.bigSteps),
+                    double(c.earlyTermination), int(c.isDefault()), r.time, r.tmin, r.tmax, r.cpu, r.samplesPerPx,
+                    r.own.rmse, r.own.relMse, r.own.maxAbs, r.own.flip, r.common.rmse, r.common.relMse,
+                    r.common.maxAbs, r.common.flip, r.orig.rmse, r.orig.relMse, r.orig.maxAbs, r.orig.flip,
+                    r.shortcut.rmse, r.shortcut.relMse, r.shortcut.maxAbs, r.shortcut.flip, r.twinTime, r.twinCpu, W, H);
       csv << b;
     }
   }
@@ -484,15 +599,67 @@ int main(int argc, char** argv) {
   table("Quarter-time candidates on the orig reference (reference mode, 128 steps, ds1, jitter off), every scene",
         [&](const Agg& a) { return a.worstRmseO <= 1 && a.worstFlipO <= 1; });
 
-  // ---- convergence of the convergent mode: ds1, jitter off, error vs 256 steps -----------------
-  md << "\n## Convergent mode: error against 256 steps (downsample 1, jitter off)\n\n";
+  // ---- the march shortcuts: each point against its twin with big steps off and no early
+  // termination (same everything else): time and samples saved, error added -----------------
+  {
+    struct ShortAgg {
+      Config cfg;
+      double logTime = 0, logCpu = 0, samples = 0, twinSamples = 0, rmse = 0, relMse = 0, maxAbs = 0, flip = 0, own = 0,
+             common = 0, commonFlip = 0;
+      int n = 0;
+    };
+    std::map<Config, ShortAgg> sa;
+    for (const Row& r : rows) {
+      if (std::isnan(r.shortcut.rmse)) continue;
+      // the shortcut family's three bases (grid, exact and default points included: the
+      // de-duplication kept those families for some of its settings)
+      const bool base = (r.cfg.mode == Integration::Reference && r.cfg.steps == 128 &&
+                         ((r.cfg.downsample == 1 && r.cfg.jitter == Jitter::Off) ||
+                          (r.cfg.downsample == 2 && r.cfg.jitter == Jitter::Blue && r.cfg.frames == 1))) ||
+                        (r.cfg.mode == Integration::Convergent && r.cfg.steps == 64 && r.cfg.downsample == 2 &&
+                         r.cfg.jitter == Jitter::Off);
+      if (!base || r.cfg.slow || r.cfg.rus) continue;
+      ShortAgg& a = sa[r.cfg];
+      a.cfg = r.cfg;
+      a.logTime += std::log(r.time / r.twinTime);
+      a.logCpu += std::log(r.cpu / r.twinCpu);
+      a.samples += r.samplesPerPx;
+      a.twinSamples += r.twinSamplesPerPx;
+      a.rmse += r.shortcut.rmse;
+      a.relMse += r.shortcut.relMse;
+      a.maxAbs = std::max(a.maxAbs, r.shortcut.maxAbs);
+      a.flip += r.shortcut.flip;
+      a.own += r.own.rmse;
+      a.common += r.common.rmse;
+      a.commonFlip += r.common.flip;
+      ++a.n;
+    }
+    md << "\n## The march shortcuts: each point against the same settings with big steps off and early "
+          "termination 1 (means over the scenes; time: geometric mean of the ratio; max: largest over the scenes)\n\n";
+    md << "| config | big steps | early termination | time / shortcut-free | CPU time / shortcut-free | samples/px / "
+          "shortcut-free | short RMSE | short relMSE | short max | short FLIP | own RMSE | common RMSE | common FLIP |\n";
+    md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    for (auto& [k, a] : sa) {
+      const double n = a.n;
+      char et[32];
+      std::snprintf(et, sizeof et, "%g", double(a.cfg.earlyTermination));
+      md << "| " << a.cfg.label() << " | " << (a.cfg.bigSteps ? "on" : "off") << " | " << et << " | "
+         << fmt(std::exp(a.logTime / n), 3) << " | " << fmt(std::exp(a.logCpu / n), 3) << " | " << fmt(a.samples / a.twinSamples, 3) << " | " << fmt(a.rmse / n)
+         << " | " << fmt(a.relMse / n) << " | " << fmt(a.maxAbs, 3) << " | " << fmt(a.flip / n) << " | "
+         << fmt(a.own / n) << " | " << fmt(a.common / n) << " | " << fmt(a.commonFlip / n) << " |\n";
+    }
+  }
+
+  // ---- convergence of the convergent mode: exact renders (ds1, jitter off, no march shortcut)
+  // against 256 steps ------------------------------------------------------------------------
+  md << "\n## Convergent mode: error against 256 steps (exact renders: downsample 1, jitter off, no big steps, "
+        "no early termination)\n\n";
   md << "| scene | RMSE 16 | 32 | 64 | 128 | slope log RMSE / log steps | monotonic |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   auto convRow = [&](const std::string& label, Integration mode, auto errOf) {
     for (const auto& sn : sceneNames) {
       std::vector<double> xs, ys;
       for (const Row& r : rows)
-        if (r.scene == sn && r.cfg.mode == mode && r.cfg.family == "grid" && r.cfg.downsample == 1 &&
-            r.cfg.jitter == Jitter::Off && r.cfg.steps < 256) {
+        if (r.scene == sn && r.cfg.mode == mode && r.cfg.family == "exact" && r.cfg.steps < 256) {
           xs.push_back(std::log(double(r.cfg.steps)));
           ys.push_back(errOf(r));
         }
