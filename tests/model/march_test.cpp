@@ -219,3 +219,37 @@ TEST(March, AlphaPassesTheOriginalThresholdOnlyWithoutEarlyTermination) {
       EXPECT_EQ(exact.samples[0], float(n + big));
     }
 }
+
+TEST(March, LightCutoffMarchesConesOnlyInFrontOfTheCutoff) {
+  // Reference mode, density 0.2 a step, no big steps or early termination: the hit k sees
+  // transmittance 0.8^k in front, so with cutoff 0.5 the hits 0..3 (1, 0.8, 0.64, 0.512)
+  // march their cone and the rest reuse the cone of hit 3; with cutoff 1 only hit 0 does.
+  // The cloud ends at h = 0.9 (4650 m; the profile (0, 0, 0.9, 0.9)) above the camera at
+  // 4300 m, so the cones of higher hits leave it sooner: the light they would get differs.
+  const int steps = 32, n = steps / 2;
+  Scene s = uniformScene(steps, 0.2f);
+  s.camera.position = {0.f, 4300.f, 0.f};
+  s.clouds.gradient_low = s.clouds.gradient_med = s.clouds.gradient_high = {0.f, 0.f, 0.9f, 0.9f};
+  s.clouds.big_steps = false;
+  s.clouds.early_termination = 1.f;
+  s.clouds.sun_light_factor = 1.f;
+  const Plate all = renderPlate(s, uniformTextures());
+  s.clouds.light_cutoff = 1.f;
+  const Plate one = renderPlate(s, uniformTextures());
+  const float perCone = one.samples[0] - float(n);
+  ASSERT_GT(perCone, 0.f);
+  s.clouds.light_cutoff = 0.5f;
+  const Plate half = renderPlate(s, uniformTextures());
+  EXPECT_EQ(half.samples[0], float(n) + 4.f * perCone);
+  EXPECT_GT(all.samples[0], float(n) + 10.f * perCone);
+  // the light does not touch alpha; the colour changes only by the light of the hits behind
+  // the cutoff, and less the later the cutoff
+  EXPECT_EQ(half.rgba[3], all.rgba[3]);
+  EXPECT_EQ(one.rgba[3], all.rgba[3]);
+  EXPECT_NE(half.rgba[0], all.rgba[0]);
+  s.clouds.light_cutoff = 0.15f;  // hits 0..8 (0.8^8 = 0.168): the reused cone is near the cloud top
+  const Plate late = renderPlate(s, uniformTextures());
+  EXPECT_EQ(late.samples[0], float(n) + 9.f * perCone);
+  EXPECT_LT(std::fabs(late.rgba[0] - all.rgba[0]), std::fabs(half.rgba[0] - all.rgba[0]));
+  EXPECT_LE(std::fabs(half.rgba[0] - all.rgba[0]), std::fabs(one.rgba[0] - all.rgba[0]));
+}

@@ -98,6 +98,24 @@ TEST(IsaParity, ShortcutsOff) {
   expectSameBitsOnEveryIsa(s, "inside, shortcuts off");
 }
 
+TEST(IsaParity, LightCutoff) {
+  // the approximate skip: hits behind nearly opaque cloud reuse the lane's last cone, in the
+  // scalar inline loop and in the deferred batches alike
+  for (Integration mode : {Integration::Reference, Integration::Convergent}) {
+    Scene s = seedScene();
+    s.clouds.integration = mode;
+    const Plate orig = renderPlate(s, *loadTextures(s));
+    s.clouds.light_cutoff = 0.3f;
+    expectSameBitsOnEveryIsa(s, "light cutoff 0.3");
+    const Plate cut = renderPlate(s, *loadTextures(s));
+    double before = 0, after = 0;
+    for (size_t i = 0; i < orig.samples.size(); ++i) before += orig.samples[i], after += cut.samples[i];
+    EXPECT_LT(after, before);  // fewer cones...
+    for (size_t i = 0; i < orig.rgba.size(); i += 4)  // ...and alpha untouched
+      ASSERT_EQ(orig.rgba[i + 3], cut.rgba[i + 3]) << i;
+  }
+}
+
 TEST(IsaParity, NaNLobesAndEqualBounds) {
   // HG at g = 1 is 0/0 looking into the sun: max() must drop the NaN lobe on every width
   // (xsimd's != is an ordered compare, so a NaN test written as x != x fails there)

@@ -127,6 +127,17 @@ TEST(Scene, ShortcutSwitchesDefaultToTheOriginalAndRoundTrip) {
   EXPECT_EQ(r.clouds.early_termination, 0.99f);
 }
 
+TEST(Scene, LightCutoffReadsWritesAndNamesItsKey) {
+  EXPECT_EQ(parseScene("{}").clouds.light_cutoff, 0.f);
+  const Scene s = parseScene(R"({"clouds":{"light_cutoff":0.05}})");
+  EXPECT_EQ(s.clouds.light_cutoff, 0.05f);
+  EXPECT_EQ(parseScene(sceneToJson(s)).clouds.light_cutoff, 0.05f);
+  EXPECT_EQ(errorOf(R"({"clouds":{"light_cutoff":1.5}})"),
+            "test.json: clouds.light_cutoff: expected a number in [0, 1], got 1.5");
+  EXPECT_EQ(errorOf(R"({"clouds":{"light_cutoff":"on"}})"),
+            "test.json: clouds.light_cutoff: expected a number in [0, 1], got \"on\"");
+}
+
 TEST(Scene, BadShortcutSwitchesNameTheKey) {
   EXPECT_EQ(errorOf(R"({"clouds":{"early_termination":1.5}})"),
             "test.json: clouds.early_termination: expected a number in [0, 1], got 1.5");

@@ -81,6 +81,11 @@ struct CloudParams {
   /// libclouds extension: the march stops once the pixel's alpha reaches this value; the
   /// original's 0.99. 1 makes the stop exact (an alpha of 1 lets nothing more through).
   float early_termination = 0.99f;
+  /// libclouds extension, an approximate skip (bench/ACCURACY.md measures it): a hit whose
+  /// transmittance in front (1 - alpha so far) is below this marches no light cone and
+  /// reuses the ray's last marched direct light (0 before the first); 0, the default, is
+  /// the original (every hit marches its cone).
+  float light_cutoff = 0.f;
 };
 
 struct CameraParams {

@@ -23,12 +23,14 @@ struct DeferredLight {
   int count[W];
   float rgb[W][3];        ///< colour replayed so far
   float lightSamples[W];  ///< density evaluations of the cones, per lane
+  float lastDirect[W][3];  ///< light_cutoff: the lane's last marched cone's light
 
   void clear() {
     for (int j = 0; j < W; ++j) {
       count[j] = 0;
       rgb[j][0] = rgb[j][1] = rgb[j][2] = 0.f;
       lightSamples[j] = 0.f;
+      lastDirect[j][0] = lastDirect[j][1] = lastDirect[j][2] = 0.f;
     }
   }
   bool full() const {
@@ -53,23 +55,34 @@ struct DeferredLight {
     using F = typename L::F;
     alignas(64) float cos[W];
     storeLanes(cosAngle, cos);
-    // the (lane, hit) pairs in order, and their direct light
-    int total = 0;
-    for (int j = 0; j < W; ++j) total += count[j];
+    // the (lane, hit) pairs in order, and their direct light; with light_cutoff, pairs
+    // behind nearly opaque cloud march no cone (they reuse the lane's last, in the replay)
+    const float cutoff = u.lightCutoff;
+    auto marched = [&](const Hit& hh) { return !(cutoff > 0.f && hh.t < cutoff); };
+    int total = 0, cones = 0;
+    for (int j = 0; j < W; ++j) {
+      total += count[j];
+      for (int k = 0; k < count[j]; ++k) cones += marched(hits[j][k]);
+    }
     if (total == 0) return;
     static thread_local float direct[W * kCapacity][3];
     static thread_local float samplesOf[W * kCapacity];
     if (plan.lightMarch) {
       alignas(64) float bx[W], by[W], bz[W], bd[W], bc[W], bm[W], ox[W], oy[W], oz[W], oc[W];
-      int lane = 0, k = 0;  // cursor over the pairs
-      for (int base = 0; base < total; base += W) {
-        const int n = std::min(W, total - base);
+      int lane = 0, k = 0, pair = 0;  // cursor over the pairs
+      int slot[W];                     // the pair of each batch lane
+      for (int base = 0; base < cones; base += W) {
+        const int n = std::min(W, cones - base);
         for (int s = 0; s < W; ++s) {
           if (s < n) {
-            while (k >= count[lane]) ++lane, k = 0;
+            while (k >= count[lane] || !marched(hits[lane][k])) {
+              if (k >= count[lane]) ++lane, k = 0;
+              else ++k, ++pair;
+            }
             const Hit& hh = hits[lane][k];
             bx[s] = hh.x, by[s] = hh.y, bz[s] = hh.z, bd[s] = hh.d, bc[s] = cos[lane], bm[s] = 1.f;
-            ++k;
+            slot[s] = pair;
+            ++k, ++pair;
           } else {  // spare lanes repeat the first pair of the batch, masked off
             bx[s] = bx[0], by[s] = by[0], bz[s] = bz[0], bd[s] = bd[0], bc[s] = bc[0], bm[s] = 0.f;
           }
@@ -81,8 +94,8 @@ struct DeferredLight {
                     u.sunLightFactor;
         storeLanes(e.x, ox), storeLanes(e.y, oy), storeLanes(e.z, oz), storeLanes(count0, oc);
         for (int s = 0; s < n; ++s) {
-          direct[base + s][0] = ox[s], direct[base + s][1] = oy[s], direct[base + s][2] = oz[s];
-          samplesOf[base + s] = oc[s];
+          direct[slot[s]][0] = ox[s], direct[slot[s]][1] = oy[s], direct[slot[s]][2] = oz[s];
+          samplesOf[slot[s]] = oc[s];
         }
       }
     }
@@ -91,13 +104,15 @@ struct DeferredLight {
     for (int j = 0; j < W; ++j) {
       for (int k = 0; k < count[j]; ++k, ++pair) {
         const Hit& hh = hits[j][k];
+        const bool own = marched(hh);
         for (int c = 0; c < 3; ++c) {
           const float base = (&u.cloudBaseColor.x)[c], top = (&u.cloudTopColor.x)[c];
           const float ambient = lerp(base, top, hh.h) * u.ambientLightFactor;
-          const float dl = plan.lightMarch ? direct[pair][c] : 0.f;
+          const float dl = !plan.lightMarch ? 0.f : own ? direct[pair][c] : lastDirect[j][c];
+          lastDirect[j][c] = dl;
           rgb[j][c] = hh.t * ((dl + ambient) * hh.a) + rgb[j][c];
         }
-        if (plan.lightMarch) lightSamples[j] += samplesOf[pair];
+        if (plan.lightMarch && own) lightSamples[j] += samplesOf[pair];
       }
       count[j] = 0;
     }

@@ -49,6 +49,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
   const F stepLen = length(v);  // metres per small step (convergent mode)
   const F alphaStop(u.earlyTermination);
   auto nextStep = [&](F zc) { return select(zc > F(10.f), big, one); };
+  Vec3<F> lastDirect{F(0.f), F(0.f), F(0.f)};  // light_cutoff: the last marched cone's light
 
   while (true) {
     // loop condition and the two early exits
@@ -104,7 +105,15 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
         if (deferred->full()) deferred->resolve(u, tx, cosAngle, plan);
       } else {
         Vec3<F> direct{F(0.f), F(0.f), F(0.f)};  // lightCone(...) * 0 is exactly +0 when skipped (plan)
-        if (plan.lightMarch) direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, hit, samples) * u.sunLightFactor;
+        if (plan.lightMarch && u.lightCutoff > 0.f) {
+          // behind nearly opaque cloud: no cone, the ray's last one instead
+          const M lit = hit & !(t < F(u.lightCutoff));
+          if (any(lit)) direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, lit, samples) * u.sunLightFactor;
+          direct = select(lit, direct, lastDirect);
+          lastDirect = select(hit, direct, lastDirect);
+        } else if (plan.lightMarch) {
+          direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, hit, samples) * u.sunLightFactor;
+        }
         Vec3<F> ambient{lerp(F(u.cloudBaseColor.x), F(u.cloudTopColor.x), h) * u.ambientLightFactor,
                         lerp(F(u.cloudBaseColor.y), F(u.cloudTopColor.y), h) * u.ambientLightFactor,
                         lerp(F(u.cloudBaseColor.z), F(u.cloudTopColor.z), h) * u.ambientLightFactor};

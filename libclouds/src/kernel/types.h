@@ -92,6 +92,7 @@ struct ShaderUniforms {
   float sigmaPerDensity;         ///< convergent: extinction per metre of a sample density of 1
   int32_t bigSteps;              ///< 1: stepLength 3 after more than 10 empty steps, with the back-up (the original)
   float earlyTermination;        ///< the march stops at alpha >= this (the original's 0.99)
+  float lightCutoff;             ///< > 0: hits with 1 - alpha below it reuse the last direct light
 };
 static_assert(std::is_trivially_copyable_v<ShaderUniforms> && std::is_standard_layout_v<ShaderUniforms>,
               "ShaderUniforms must stay a plain constant buffer");

@@ -135,6 +135,7 @@ ShaderUniforms computeUniforms(const Scene& scene) {
   u.convergent = convergent;
   u.bigSteps = c.big_steps;
   u.earlyTermination = c.early_termination;
+  u.lightCutoff = c.light_cutoff;
   // Convergent extinction: a sample density d is sigma = d / L per metre with L the
   // reference's vertical step at its default 128 steps (thickness / 64), so that the two
   // modes agree to first order at the original's settings.

@@ -91,6 +91,7 @@ void visitCloudParams(CloudParams& c, V& v) {
   v.integration("integration", c.integration);
   v.flag("big_steps", c.big_steps);
   v.num("early_termination", c.early_termination, 0, 1);
+  v.num("light_cutoff", c.light_cutoff, 0, 1);
 }
 
 const char* jitterName(Jitter j) {
