@@ -24,6 +24,12 @@
 // vertices), so the scene needs no robust mode (tests/terrain: no cracks at vertices, edges
 // and diagonals); the default build quality is kept.
 //
+// Packets are traced with RTC_INTERSECT_CONTEXT_FLAG_COHERENT (Embree's default context
+// says incoherent, which traverses lane by lane): the renderer's packets are 4 x 4 pixel
+// blocks or 16 neighbours of a row, and shadow packets share the sun's direction. On the
+// demo terrain plate (one thread) it cut the ray queries from 0.143 to 0.057 CPU s with the
+// same hits (the plates compare equal bit for bit). The numbers below predate it.
+//
 // Other measurements, same run: two threads scale 1.8-2.0x; packets of 8 trace 7-13% faster
 // than packets of 16 on this CPU (and give the same bits), packets of 4 about as fast as 8,
 // single rays (rtcIntersect1) 11-18% slower than 16; shading normals cost 12-19% of a
@@ -337,6 +343,7 @@ void Terrain::intersectPacket(int n, const float* ox, const float* oy, const flo
   if (any) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // see the header comment: 2.3x faster here
     P::intersect(valid, rtc_->scene, &ctx, &rh);
   }
   for (int k = 0; k < n; ++k) {
@@ -419,6 +426,7 @@ void Terrain::occludedPacket(int n, const float* ox, const float* oy, const floa
   if (any) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // (the sun's parallel rays from neighbouring hits)
     P::occluded(valid, rtc_->scene, &ctx, &ray);
   }
   // Embree marks an occluded ray by setting its tfar to -inf.
