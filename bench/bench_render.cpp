@@ -386,6 +386,9 @@ void printReport(std::FILE* out) {
                 s.terrainBuild, s.cloudShadowMap, s.clouds, s.upscale, s.terrainCompose, terrain);
     std::fprintf(out, "   Embree queries: %.2f M rays (horizon-culled rays not counted), %.3f CPU s = %.1f%% of the\n"
                 "   plate's CPU time\n", double(s.rays) * 1e-6, s.traceCpu, 100 * share);
+    if (t->coresUsed < 0.9 * double(cores()))
+      std::fprintf(out, "   (the machine was shared: %.2f of %d cores used; the queries' clock time, and so\n"
+                  "   their share, is overstated: rerun on a quiet machine)\n", t->coresUsed, cores());
     if (const Result* v = find("BM_TerrainView/no-terrain/ds:2"))
       std::fprintf(out, "   the same view without terrain: %.3f s (the terrain adds %.3f s, %.0f%%)\n", v->seconds,
                   t->seconds - v->seconds, 100 * (t->seconds - v->seconds) / t->seconds);

@@ -38,8 +38,9 @@ struct RenderTimings {
   double clouds = 0;          ///< the cloud image's tiles (with a terrain, their depth rays included)
   double upscale = 0;         ///< the cloud image to the plate's resolution
   double terrainCompose = 0;  ///< full-resolution terrain rays, ground shading, beauty/depth/shadow images
-  /// CPU seconds spent inside Embree's ray queries (depth, primary and shadow rays), summed
-  /// over threads: divide by the cores used for its share of the wall time.
+  /// Seconds spent inside Embree's ray queries (depth, primary and shadow rays), summed over
+  /// threads: their CPU seconds while every thread has a core of its own (clock time inside
+  /// the calls, so a machine shared with other work overstates it).
   double traceCpu = 0;
   int64_t rays = 0;  ///< rays those queries traced
 };
