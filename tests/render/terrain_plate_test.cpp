@@ -172,3 +172,30 @@ TEST(TerrainPlate, CloudShadowMapHasTheSameBitsForEveryIsa) {
     EXPECT_EQ(differ, 0u) << isaName(isa);
   }
 }
+
+TEST(TerrainPlate, ATerrainOutOfViewBuildsNothingAndChangesNothing) {
+  // From the demo camera looking 60 degrees up (the view spans 30..90): every ray passes over
+  // the hills, so the terrain costs its heights only: no Embree scene, no shadow map, and the
+  // cloud plate is the one without terrain, bit for bit.
+  Scene s = test::seedAssetScene(40, 24, 32);
+  s.camera.rotation_deg = {-60.f, 77.9f, 0.f};
+  auto t = loadTextures(s);
+  const Plate bare = renderPlate(s, *t);
+  s.terrain = TerrainParams{};
+  PaddedTextures storage;
+  auto tx = makeShaderTextures(*t, storage);
+  const kernel::ShaderUniforms u = kernel::computeUniforms(s);
+  EXPECT_EQ(TerrainPass(s, u, tx).terrain(), nullptr);
+  const Plate p = renderPlate(s, *t);
+  ASSERT_EQ(p.rgba.size(), bare.rgba.size());
+  EXPECT_EQ(std::memcmp(p.rgba.data(), bare.rgba.data(), p.rgba.size() * sizeof(float)), 0);
+  for (size_t i = 0; i < p.depth.size(); ++i) {
+    ASSERT_EQ(p.depth[i], 100.f * s.camera.far_plane) << i;
+    ASSERT_EQ(p.cloudShadow[i], 1.f) << i;
+  }
+  EXPECT_EQ(p.timings.rays, 0);
+  // looking level again, the hills are in view and the terrain is built
+  s.camera.rotation_deg = {-20.f, 77.9f, 0.f};
+  const kernel::ShaderUniforms level = kernel::computeUniforms(s);
+  EXPECT_NE(TerrainPass(s, level, tx).terrain(), nullptr);
+}

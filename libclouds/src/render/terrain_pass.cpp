@@ -14,6 +14,7 @@
 #include "render/isa.h"
 #include "render/sky.h"
 #include "render/tile_kernel.h"
+#include "terrain/heightfield.h"
 #include "terrain/terrain.h"
 
 namespace clouds {
@@ -41,15 +42,42 @@ bool shellRoots(const kernel::ShaderUniforms& u, const double p[3], const double
 
 constexpr int kShadowMapSize = 256;
 
+/// Whether every ray of the camera passes over the terrain: no ray of the frustum points
+/// down, and the shallowest is steeper than the cull's largest bound. Exact as a bound:
+/// over the image plane d = forward + u right + v up (|u| <= tan * aspect, |v| <= tan),
+/// d.y is linear (its interval is exact) and |d.xz| convex (largest at a corner).
+bool frustumPassesOver(const CameraFrame& f, const HorizonCull& cull) {
+  const double a = f.tanHalfFov * f.aspect, b = f.tanHalfFov;
+  const double yMin = f.forward[1] - a * std::fabs(f.right[1]) - b * std::fabs(f.up[1]);
+  if (!(yMin > 0)) return false;
+  double hMax = 0;
+  for (double su : {-a, a})
+    for (double sv : {-b, b}) {
+      const double x = f.forward[0] + su * f.right[0] + sv * f.up[0], z = f.forward[2] + su * f.right[2] + sv * f.up[2];
+      hMax = std::max(hMax, std::sqrt(x * x + z * z));
+    }
+  if (!(hMax > 0)) return false;  // straight up: the cull makes no claim either
+  // the rays are rounded to float afterwards: a margin far above that
+  const double bound = double(cull.largestBound());
+  return yMin / hMax > bound + 1e-4 * std::fabs(bound) + 1e-6;
+}
+
 }  // namespace
 
 TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
                          Isa isa)
     : u_(u), skyDepth_(100.f * u.farPlane) {
   const auto t0 = std::chrono::steady_clock::now();
-  terrain_ = Terrain::create(*scene.terrain, scene.baseDir, "terrain");
+  Heightfield heights = makeHeightfield(*scene.terrain, scene.baseDir, "terrain");
   const float eye[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z};
-  cull_ = HorizonCull(terrain_->heightfield(), eye);
+  cull_ = HorizonCull(heights, eye);
+  // A terrain no ray of the view can reach (the camera looks over it) costs its heights and
+  // nothing more: no Embree device or BVH, no shadow map; every ray sees the sky.
+  if (frustumPassesOver(makeCameraFrame(scene.camera, scene.width, scene.height), cull_)) {
+    buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return;
+  }
+  terrain_ = Terrain::create(std::move(heights), *scene.terrain);
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // ---- cloud-shadow map over the terrain's footprint ------------------------------------
   const auto lo = terrain_->boundsMin(), hi = terrain_->boundsMax();
@@ -95,12 +123,14 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
 TerrainPass::~TerrainPass() = default;
 
 TerrainPass::TraceStats TerrainPass::traceStats() const {
+  if (!terrain_) return {};
   const Terrain::TraceStats t = terrain_->traceStats();
   return {t.seconds, t.rays};
 }
 
 float TerrainPass::cloudShadow(float x, float z) const {
   const int n = shadow_.size;
+  if (n < 2) return 1.f;  // (no map: the terrain is out of view)
   const float fx = std::clamp((x - shadow_.x0) / shadow_.dx, 0.f, float(n - 1));
   const float fz = std::clamp((z - shadow_.z0) / shadow_.dz, 0.f, float(n - 1));
   const int i = std::min(int(fx), n - 2), j = std::min(int(fz), n - 2);
@@ -120,7 +150,7 @@ void TerrainPass::traceDepth(const void* selfPtr, int n, const float* dx, const 
   int live = 0;  // the needed rays that may hit, packed (over the horizon or off the box: sky)
   for (int k = 0; k < n; ++k) {
     depth[k] = self.skyDepth_;
-    if (!needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
+    if (!self.terrain_ || !needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
       continue;
     ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
     lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];
@@ -172,13 +202,13 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         kernel::Vec3<float> sky = skyColor(d);
         sr[k] = sky.x, sg[k] = sky.y, sb[k] = sky.z;
         t[k] = 0.f;  // 0: a miss
-        if (cull_.surelyMisses(d.x, d.y, d.z)) continue;
+        if (!terrain_ || cull_.surelyMisses(d.x, d.y, d.z)) continue;
         ox[live] = u.cameraPos.x, oy[live] = u.cameraPos.y, oz[live] = u.cameraPos.z;
         dx[live] = d.x, dy[live] = d.y, dz[live] = d.z;
         which[size_t(live++)] = k;
       }
       float* lt = px;  // (px is free until the hits are packed, below)
-      terrain_->intersect(live, ox, oy, oz, dx, dy, dz, lt, nx, ny, nz);
+      if (live > 0) terrain_->intersect(live, ox, oy, oz, dx, dy, dz, lt, nx, ny, nz);
       int hits = 0;
       for (int k = 0; k < live; ++k) {
         if (!std::isfinite(lt[k])) continue;
@@ -196,7 +226,7 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         ++hits;
       }
       Terrain::GroundRays rays{ox, oy, oz, nx, ny, nz, dx, tr, hsr, hsg, hsb};
-      terrain_->shadeGround(hits, rays, light, r, g, b);
+      if (hits > 0) terrain_->shadeGround(hits, rays, light, r, g, b);
       for (int k = 0; k < hits; ++k) {
         const int i = which[size_t(k)];
         sr[i] = r[k], sg[i] = g[k], sb[i] = b[k];  // the ground replaces the sky

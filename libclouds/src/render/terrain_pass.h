@@ -17,7 +17,8 @@ class Terrain;
 class TerrainPass {
  public:
   /// Builds the Embree terrain of scene.terrain (which must be set) and the cloud-shadow map
-  /// (with the ISA's kernel: the map has the same bits for every ISA).
+  /// (with the ISA's kernel: the map has the same bits for every ISA); neither where the
+  /// camera looks over the whole terrain (then only its heights are made, for that test).
   TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
               Isa isa = Isa::Auto);
   ~TerrainPass();
@@ -43,7 +44,8 @@ class TerrainPass {
     std::vector<float> transmittance;
   };
   const ShadowMap& shadowMap() const { return shadow_; }
-  const Terrain& terrain() const { return *terrain_; }
+  /// The Embree terrain; null where no ray of the view can reach it (see the constructor).
+  const Terrain* terrain() const { return terrain_.get(); }
 
   /// Wall seconds the constructor spent on the heightfield and its BVH (the rest of it is the shadow map).
   double buildSeconds() const { return buildSeconds_; }

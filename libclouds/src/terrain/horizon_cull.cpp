@@ -104,6 +104,11 @@ HorizonCull::HorizonCull(const Heightfield& hf, const float eye[3]) {
   for (float& b : bound_) b = b + 1e-4f * std::fabs(b) + 1e-5f;
 }
 
+float HorizonCull::largestBound() const {
+  if (bound_.empty()) return kInf;
+  return *std::max_element(bound_.begin(), bound_.end());
+}
+
 bool HorizonCull::surelyMisses(float dx, float dy, float dz) const {
   if (bound_.empty()) return false;
   const double h = std::sqrt(double(dx) * dx + double(dz) * dz);

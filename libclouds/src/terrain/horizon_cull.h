@@ -40,6 +40,9 @@ class HorizonCull {
   bool surelyMisses(float dx, float dy, float dz) const;
 
   bool empty() const { return bound_.empty(); }
+  /// The largest bound of any sector: a ray steeper than it misses whatever its azimuth
+  /// (+inf for an empty table).
+  float largestBound() const;
 
  private:
   std::vector<float> bound_;  ///< per sector: the largest tangent of elevation of the surface
