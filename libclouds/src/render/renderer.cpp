@@ -8,15 +8,18 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -123,8 +126,16 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   const auto t0 = std::chrono::steady_clock::now();
   const kernel::ShaderUniforms u = kernel::computeUniforms(scene);
   const TileFunction renderTile = selectTileFunction(options.isa);
+  // every parallel part of the render runs in this arena: --threads bounds them all
+  std::optional<tbb::task_arena> arena;
+  if (options.threads > 0) arena.emplace(options.threads);
+  auto inArena = [&](auto&& fn) {
+    if (arena) arena->execute(fn);
+    else fn();
+  };
   PaddedTextures padded;
-  const kernel::ShaderTextures tx = makeShaderTextures(textures, padded);
+  kernel::ShaderTextures tx;
+  inArena([&] { tx = makeShaderTextures(textures, padded); });
   const int ds = scene.clouds.downsample;
   CloudImage img(std::max(1, scene.width / ds), std::max(1, scene.height / ds));
   const size_t n = size_t(img.width) * img.height;
@@ -208,15 +219,18 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
       timings.rays = traced.rays;
     }
   };
-  // the upscale runs in the same arena: --threads bounds every parallel part of the render
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute(work);
-  } else {
-    work();
-  }
+  inArena(work);
+  // (a deterministic reduction: the same partition and order for any thread count)
   double total = 0;
-  for (size_t i = 0; i < n; ++i) total += img.samples[i];
+  inArena([&] {
+    total = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, n, 16384), 0.0,
+        [&](const tbb::blocked_range<size_t>& r, double acc) {
+          for (size_t i = r.begin(); i != r.end(); ++i) acc += img.samples[i];
+          return acc;
+        },
+        std::plus<double>());
+  });
   plate.densitySamples = total * (scene.clouds.temporal ? scene.clouds.frames : 1);
   plate.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plate;
