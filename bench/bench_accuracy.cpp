@@ -20,6 +20,8 @@
 // and every other setting the same ("short": the error of the two march shortcuts alone).
 // Writes DIR/accuracy.csv (every point), DIR/accuracy.md (summary tables) and prints them.
 //
+// Points with a clouds.light_cutoff (family "cutoff", or a preset file's) are also compared
+// with their twin at light_cutoff 0 ("cut": the error the skipped light cones add).
 //   bench_accuracy [--out DIR] [--size WxH] [--runs N] [--quick] [--scenes a,b,...] [--match s1,s2,...]
 //                  [--preset scenes/presets/NAME.json]
 //   CLOUDS_ACC_SIZE=WxH overrides the default 320x180 as --size does.
@@ -107,22 +109,31 @@ struct Config {
   bool slow = false, rus = false;
   bool bigSteps = true;            // clouds.big_steps
   float earlyTermination = 0.99f;  // clouds.early_termination
+  float lightCutoff = 0.f;         // clouds.light_cutoff (0: off, the original)
 
   // the render's settings; the family is only where the point came from
   auto settings() const {
-    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, bigSteps, earlyTermination);
+    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, bigSteps, earlyTermination,
+                           lightCutoff);
   }
   // the same settings with both march shortcuts off (the "short" twin)
   auto twinSettings() const {
-    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, false, 1.f);
+    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, false, 1.f, lightCutoff);
+  }
+  // the same settings with light_cutoff 0 (the "cut" twin)
+  auto cutTwinSettings() const {
+    return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, bigSteps, earlyTermination,
+                           0.f);
   }
   bool operator<(const Config& o) const { return settings() < o.settings(); }
   bool shortcutsOff() const { return !bigSteps && earlyTermination == 1.f; }
   // an exact render: the references are these (ds1, jitter off, default light, no march shortcut)
-  bool isExact() const { return downsample == 1 && jitter == Jitter::Off && !slow && !rus && shortcutsOff(); }
+  bool isExact() const {
+    return downsample == 1 && jitter == Jitter::Off && !slow && !rus && shortcutsOff() && lightCutoff == 0.f;
+  }
   bool isDefault() const {
     return mode == Integration::Reference && steps == 128 && downsample == 2 && jitter == Jitter::Blue &&
-           frames == 1 && !slow && !rus && bigSteps && earlyTermination == 0.99f;
+           frames == 1 && !slow && !rus && bigSteps && earlyTermination == 0.99f && lightCutoff == 0.f;
   }
   std::string modeName() const { return mode == Integration::Reference ? "reference" : "convergent"; }
   std::string jitterName() const { return jitter == Jitter::Off ? "off" : jitter == Jitter::Blue ? "blue" : "white"; }
@@ -136,6 +147,11 @@ struct Config {
     if (earlyTermination != 0.99f) {
       char b[32];
       std::snprintf(b, sizeof b, " et%g", double(earlyTermination));
+      o << b;
+    }
+    if (lightCutoff != 0.f) {
+      char b[32];
+      std::snprintf(b, sizeof b, " lc%g", double(lightCutoff));
       o << b;
     }
     if (family == "preset") o << " (preset file)";
@@ -226,6 +242,23 @@ std::vector<Config> makeConfigs(bool quick) {
         c.earlyTermination = et;
         cs.push_back(c);
       }
+  // light_cutoff 0.05 / 0.1 / 0.2 (and 0, the twin each is measured against) at the default,
+  // at convergent 64 steps ds2 off without big steps (the fast preset's settings) and at the same
+  // with ds4 (the quarter preset's)
+  for (auto [m, s, ds, j, big] : {std::tuple{Integration::Reference, 128, 2, Jitter::Blue, true},
+                                  std::tuple{Integration::Convergent, 64, 2, Jitter::Off, false},
+                                  std::tuple{Integration::Convergent, 64, 4, Jitter::Off, false}})
+    for (float lc : {0.f, 0.05f, 0.1f, 0.2f}) {
+      Config c;
+      c.mode = m;
+      c.family = "cutoff";
+      c.steps = s;
+      c.downsample = ds;
+      c.jitter = j;
+      c.bigSteps = big;
+      c.lightCutoff = lc;
+      cs.push_back(c);
+    }
   // references first, so later points find them: the common (convergent 256) and orig
   // (reference 128) exact renders, the other exact ones, then the shortcut-free twins
   auto rank = [](const Config& c) {
@@ -259,6 +292,9 @@ struct Row {
   Err own, common, orig;
   Err shortcut{NAN, NAN, NAN, NAN};  // against the twin without march shortcuts, where swept
   double twinTime = NAN, twinCpu = NAN, twinSamplesPerPx = NAN;
+  Err cut{NAN, NAN, NAN, NAN};  // against the twin with light_cutoff 0 (points with a cutoff only)
+  double cutTime = NAN, cutCpu = NAN, cutSamplesPerPx = NAN;
+  size_t cutTwin = size_t(-1);  // that twin's row
 };
 
 double median(std::vector<double> v) {
@@ -351,9 +387,13 @@ int main(int argc, char** argv) {
     c.rus = pc.random_unit_sphere;
     c.bigSteps = pc.big_steps;
     c.earlyTermination = pc.early_termination;
+    c.lightCutoff = pc.light_cutoff;
     configs.push_back(c);
     std::printf("preset %s: %s\n", pf.string().c_str(), c.label().c_str());
   }
+  // the points with a light cutoff last, so that their twins without one come first
+  std::stable_sort(configs.begin(), configs.end(),
+                   [](const Config& a, const Config& b) { return (a.lightCutoff > 0) < (b.lightCutoff > 0); });
   if (!match.empty()) {
     auto kept = [&](const Config& c) {
       // the common and orig references and the default always run
@@ -369,8 +409,13 @@ int main(int argc, char** argv) {
     std::set<int> ownSteps;
     for (const Config& c : configs)
       if (kept(c) && c.mode == Integration::Reference) ownSteps.insert(c.steps);
+    // and the light_cutoff 0 twin of every kept point with a cutoff
+    std::set<decltype(Config{}.settings())> cutTwins;
+    for (const Config& c : configs)
+      if (kept(c) && c.lightCutoff > 0) cutTwins.insert(c.cutTwinSettings());
     std::erase_if(configs, [&](const Config& c) {
-      return !kept(c) && !(c.isExact() && c.mode == Integration::Reference && ownSteps.count(c.steps));
+      return !kept(c) && !(c.isExact() && c.mode == Integration::Reference && ownSteps.count(c.steps)) &&
+             !cutTwins.count(c.settings());
     });
   }
   const auto textures = loadTextures(scenes.front().scene);
@@ -384,6 +429,11 @@ int main(int argc, char** argv) {
     std::map<std::pair<int, int>, CheckPlate> refs;  // (mode, steps) -> the exact render
     std::map<decltype(Config{}.settings()), std::pair<size_t, CheckPlate>> twins;  // shortcut-free plates by settings
     std::vector<std::pair<size_t, CheckPlate>> pending;
+    // the plates without a light cutoff that a point with one is measured against
+    std::set<decltype(Config{}.settings())> cutNeeded;
+    for (const Config& c : configs)
+      if (c.lightCutoff > 0) cutNeeded.insert(c.cutTwinSettings());
+    std::map<decltype(Config{}.settings()), std::pair<size_t, CheckPlate>> cutTwins;
     auto sceneOf = [&](const Config& c) {
       Scene s = ns.scene;
       s.clouds.integration = c.mode;
@@ -396,6 +446,7 @@ int main(int argc, char** argv) {
       s.clouds.random_unit_sphere = c.rus;
       s.clouds.big_steps = c.bigSteps;
       s.clouds.early_termination = c.earlyTermination;
+      s.clouds.light_cutoff = c.lightCutoff;
       return s;
     };
     // The runs of a point are spread over `runs` passes through the scene's configs, so that
@@ -435,7 +486,16 @@ int main(int argc, char** argv) {
         row.twinCpu = rows[t->second.first].cpu;
         row.twinSamplesPerPx = rows[t->second.first].samplesPerPx;
       }
+      if (c.lightCutoff > 0)
+        if (auto t = cutTwins.find(c.cutTwinSettings()); t != cutTwins.end()) {
+          row.cut = compare(t->second.second, cp);
+          row.cutTime = rows[t->second.first].time;
+          row.cutCpu = rows[t->second.first].cpu;
+          row.cutSamplesPerPx = rows[t->second.first].samplesPerPx;
+          row.cutTwin = t->second.first;
+        }
       rows.push_back(row);
+      if (c.lightCutoff == 0 && cutNeeded.count(c.settings())) cutTwins[c.settings()] = {rows.size() - 1, cp};
       if (c.shortcutsOff()) {
         twins[c.settings()] = {rows.size() - 1, cp};
         rows.back().shortcut = {0, 0, 0, 0};
@@ -468,22 +528,23 @@ int main(int argc, char** argv) {
   {
     std::ofstream csv(outDir / "accuracy.csv");
     csv << "scene,mode,family,steps,downsample,jitter,frames,slow_lighting,random_unit_sphere,big_steps,"
-           "early_termination,is_default,time_s,time_min_s,time_max_s,cpu_s,samples_per_px,"
+           "early_termination,light_cutoff,is_default,time_s,time_min_s,time_max_s,cpu_s,samples_per_px,"
            "own_rmse,own_relmse,own_maxabs,own_flip,common_rmse,common_relmse,common_maxabs,common_flip,"
            "orig_rmse,orig_relmse,orig_maxabs,orig_flip,short_rmse,short_relmse,short_maxabs,short_flip,"
-           "twin_time_s,twin_cpu_s,width,height\n";
+           "twin_time_s,twin_cpu_s,cut_rmse,cut_relmse,cut_maxabs,cut_flip,cut_twin_time_s,cut_twin_cpu_s,width,height\n";
     char b[1024];
     for (const Row& r : rows) {
       const Config& c = r.cfg;
       std::snprintf(b, sizeof b,
-                    "%s,%s,%s,%d,%d,%s,%d,%d,%d,%d,%g,%d,%.6f,%.6f,%.6f,%.6f,%.2f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,"
-                    "%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d,%d\n",
+                    "%s,%s,%s,%d,%d,%s,%d,%d,%d,%d,%g,%g,%d,%.6f,%.6f,%.6f,%.6f,%.2f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,"
+                    "%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d,%d\n",
                     r.scene.c_str(), c.modeName().c_str(), c.family.c_str(), c.steps, c.downsample,
                     c.jitterName().c_str(), c.frames, int(c.slow), int(c.rus), int(c.bigSteps),
-                    double(c.earlyTermination), int(c.isDefault()), r.time, r.tmin, r.tmax, r.cpu, r.samplesPerPx,
+                    double(c.earlyTermination), double(c.lightCutoff), int(c.isDefault()), r.time, r.tmin, r.tmax, r.cpu, r.samplesPerPx,
                     r.own.rmse, r.own.relMse, r.own.maxAbs, r.own.flip, r.common.rmse, r.common.relMse,
                     r.common.maxAbs, r.common.flip, r.orig.rmse, r.orig.relMse, r.orig.maxAbs, r.orig.flip,
-                    r.shortcut.rmse, r.shortcut.relMse, r.shortcut.maxAbs, r.shortcut.flip, r.twinTime, r.twinCpu, W, H);
+                    r.shortcut.rmse, r.shortcut.relMse, r.shortcut.maxAbs, r.shortcut.flip, r.twinTime, r.twinCpu,
+                    r.cut.rmse, r.cut.relMse, r.cut.maxAbs, r.cut.flip, r.cutTime, r.cutCpu, W, H);
       csv << b;
     }
   }
@@ -647,6 +708,49 @@ int main(int argc, char** argv) {
          << fmt(std::exp(a.logTime / n), 3) << " | " << fmt(std::exp(a.logCpu / n), 3) << " | " << fmt(a.samples / a.twinSamples, 3) << " | " << fmt(a.rmse / n)
          << " | " << fmt(a.relMse / n) << " | " << fmt(a.maxAbs, 3) << " | " << fmt(a.flip / n) << " | "
          << fmt(a.own / n) << " | " << fmt(a.common / n) << " | " << fmt(a.commonFlip / n) << " |\n";
+    }
+  }
+
+  // ---- light_cutoff: each point with a cutoff against the same settings with light_cutoff 0 --
+  {
+    struct CutAgg {
+      Config cfg;
+      double logTime = 0, logCpu = 0, samples = 0, twinSamples = 0, rmse = 0, relMse = 0, maxAbs = 0, flip = 0,
+             common = 0, commonFlip = 0, twinCommon = 0, twinCommonFlip = 0;
+      int n = 0;
+    };
+    std::map<Config, CutAgg> ca;
+    for (const Row& r : rows) {
+      if (r.cutTwin == size_t(-1)) continue;
+      const Row& t = rows[r.cutTwin];
+      CutAgg& a = ca[r.cfg];
+      a.cfg = r.cfg;
+      a.logTime += std::log(r.time / r.cutTime);
+      a.logCpu += std::log(r.cpu / r.cutCpu);
+      a.samples += r.samplesPerPx;
+      a.twinSamples += r.cutSamplesPerPx;
+      a.rmse += r.cut.rmse;
+      a.relMse += r.cut.relMse;
+      a.maxAbs = std::max(a.maxAbs, r.cut.maxAbs);
+      a.flip += r.cut.flip;
+      a.common += r.common.rmse;
+      a.commonFlip += r.common.flip;
+      a.twinCommon += t.common.rmse;
+      a.twinCommonFlip += t.common.flip;
+      ++a.n;
+    }
+    md << "\n## light_cutoff: each point against the same settings with light_cutoff 0 (means over the scenes; "
+          "time: geometric mean of the ratio; max: largest over the scenes)\n\n";
+    md << "| config | time / cutoff 0 | CPU time / cutoff 0 | samples/px / cutoff 0 | cut RMSE | cut relMSE | cut max "
+          "| cut FLIP | common RMSE (cutoff 0) | common FLIP (cutoff 0) |\n";
+    md << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    if (ca.empty()) md << "| (none swept) | | | | | | | | | |\n";
+    for (auto& [k, a] : ca) {
+      const double n = a.n;
+      md << "| " << a.cfg.label() << " | " << fmt(std::exp(a.logTime / n), 3) << " | " << fmt(std::exp(a.logCpu / n), 3)
+         << " | " << fmt(a.samples / a.twinSamples, 3) << " | " << fmt(a.rmse / n) << " | " << fmt(a.relMse / n)
+         << " | " << fmt(a.maxAbs, 3) << " | " << fmt(a.flip / n) << " | " << fmt(a.common / n) << " ("
+         << fmt(a.twinCommon / n) << ") | " << fmt(a.commonFlip / n) << " (" << fmt(a.twinCommonFlip / n) << ") |\n";
     }
   }
 
