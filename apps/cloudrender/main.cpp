@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   app.add_option("--preview", previewPath, "also write a PNG of the plate over the scene's background");
   app.add_option("--width", width, "image width (overrides image.width)")->check(CLI::Range(1, 16384));
   app.add_option("--height", height, "image height (overrides image.height)")->check(CLI::Range(1, 16384));
-  app.add_option("--steps", steps, "march steps (overrides clouds.steps)")->check(CLI::Range(1, 256));
+  app.add_option("--steps", steps, "march steps (overrides clouds.steps; 1..256, up to 4096 in convergent integration)")
+      ->check(CLI::Range(1, clouds::kMaxConvergentSteps));
   app.add_option("--downsample", downsample, "cloud resolution divisor (overrides clouds.downsample)")
       ->check(CLI::Range(1, 16));
   app.add_option("--frames", frames, "jittered frames averaged (overrides clouds.frames)")->check(CLI::Range(1, 1024));
@@ -81,7 +82,13 @@ int main(int argc, char** argv) {
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
     if (width) scene.width = *width;
     if (height) scene.height = *height;
-    if (steps) scene.clouds.steps = *steps;
+    if (steps) {
+      if (*steps > 256 && scene.clouds.integration != clouds::Integration::Convergent)
+        throw clouds::Error("--steps: " + std::to_string(*steps) +
+                            " is over 256, the most of the original's integration (up to " +
+                            std::to_string(clouds::kMaxConvergentSteps) + " with clouds.integration \"convergent\")");
+      scene.clouds.steps = *steps;
+    }
     if (downsample) scene.clouds.downsample = *downsample;
     if (frames) scene.clouds.frames = *frames, scene.clouds.temporal = true;
     if (timeS) scene.time_s = *timeS;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "clouds/error.h"
 #include "clouds/renderer.h"
 #include "common/uniform_clouds.h"
 #include "kernel/lighting.h"
@@ -95,5 +96,41 @@ TEST(Convergent, PlateErrorFallsMonotonicallyWithSteps) {
     const double rmse = std::sqrt(se / p.rgba.size());
     EXPECT_LT(rmse, last) << steps << " steps";
     last = rmse;
+  }
+}
+
+TEST(Convergent, BeyondTheOriginalsStepsTheColumnKeepsConvergingInFloat) {
+  // Without big steps (no back-up excess) the column's alpha is 1 - exp(-sigma * 400) for any
+  // step count; the references may take up to kMaxConvergentSteps: the float32 accumulation of
+  // thousands of tiny steps must stay near that value (its rounding grows about as sqrt(n)).
+  const float m = 0.05f;
+  const double sigma = m * 64.0 / 3500.0, exact = 1 - std::exp(-sigma * 400.0);
+  for (int steps : {256, 1024, kMaxConvergentSteps}) {
+    Scene s = test::uniformColumnScene(steps, m);
+    s.clouds.integration = Integration::Convergent;
+    s.clouds.big_steps = false;
+    const Plate p = renderPlate(s, test::uniformCloudTextures(2, [](int, int) { return uint8_t(255); }));
+    EXPECT_EQ(p.samples[0], float(steps / 2)) << steps;
+    EXPECT_NEAR(p.rgba[3], exact, 2e-5) << steps;
+    EXPECT_NEAR(p.rgba[0], 0.5 * exact, 2e-5) << steps;
+  }
+}
+
+TEST(Convergent, StepsAbove256OnlyInTheConvergentIntegration) {
+  Scene s = defaultScene();
+  s.clouds.steps = 1024;
+  EXPECT_THROW(validateScene(s), Error);  // the original's integration: 1..256 (SHADER.md)
+  s.clouds.integration = Integration::Convergent;
+  EXPECT_NO_THROW(validateScene(s));
+  s.clouds.steps = kMaxConvergentSteps + 1;
+  EXPECT_THROW(validateScene(s), Error);
+  const Scene r = parseScene(R"({"clouds":{"steps":2048,"integration":"convergent"}})");
+  EXPECT_EQ(r.clouds.steps, 2048);
+  EXPECT_EQ(parseScene(sceneToJson(r)).clouds.steps, 2048);
+  try {
+    parseScene(R"({"clouds":{"steps":300}})", "test.json");
+    FAIL() << "300 steps accepted in the reference integration";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "test.json: clouds.steps: expected an integer in [1, 256], got 300");
   }
 }

@@ -26,8 +26,12 @@ enum class SphereIntersection { Robust, GpuFloat };
 enum class Integration { Reference, Convergent };
 
 /// Every user parameter of SHADER.md section 1 (the `clouds` object of a scene file).
+/// Most march steps of the convergent integration (a libclouds extension: its references
+/// converge as the steps grow, so they may take more than the original's 256).
+constexpr int kMaxConvergentSteps = 4096;
+
 struct CloudParams {
-  int steps = 128;
+  int steps = 128;  ///< 1..256; up to kMaxConvergentSteps with Integration::Convergent (libclouds extension)
   bool adjust_density = true;
   bool allow_in_clouds = true;
   int downsample = 2;

@@ -37,7 +37,10 @@ std::string fmtNum(double v) {
 // intersection(name, SphereIntersection&), integration(name, Integration&).
 template <class V>
 void visitCloudParams(CloudParams& c, V& v) {
-  v.integer("steps", c.steps, 1, 256);
+  // integration first: the range of steps depends on it (SHADER.md's 1..256 for the
+  // original's integration; up to kMaxConvergentSteps for references in the convergent one)
+  v.integration("integration", c.integration);
+  v.integer("steps", c.steps, 1, c.integration == Integration::Convergent ? kMaxConvergentSteps : 256);
   v.flag("adjust_density", c.adjust_density);
   v.flag("allow_in_clouds", c.allow_in_clouds);
   v.integer("downsample", c.downsample, 1, 16);
@@ -88,7 +91,6 @@ void visitCloudParams(CloudParams& c, V& v) {
   v.flag("debug_no_high_freq", c.debug_no_high_freq);
   v.flag("debug_no_curl", c.debug_no_curl);
   v.intersection("sphere_intersection", c.sphere_intersection);
-  v.integration("integration", c.integration);
   v.flag("big_steps", c.big_steps);
   v.num("early_termination", c.early_termination, 0, 1);
   v.num("light_cutoff", c.light_cutoff, 0, 1);
