@@ -12,8 +12,8 @@
 // (family "exact": downsample 1, jitter off, 1 frame, default light, big_steps false,
 // early_termination 1, so no shortcut of the march is left):
 //   own    - the point's own-mode reference: reference mode: the exact render of the same step
-//            count; convergent mode: the exact render at 256 steps.
-//   common - one reference for every point of a scene: convergent, 256 steps, exact (the
+//            count; convergent mode: the exact render at kRefSteps = 1024 steps.
+//   common - one reference for every point of a scene: convergent, 1024 steps, exact (the
 //            converged integral; used for the verdict).
 //   orig   - the original default's exact render: reference mode, 128 steps, exact.
 // and, where it is swept, against the point's twin with big_steps false and early_termination 1
@@ -22,8 +22,11 @@
 //
 // Points with a clouds.light_cutoff (family "cutoff", or a preset file's) are also compared
 // with their twin at light_cutoff 0 ("cut": the error the skipped light cones add).
+// Per scene, a reference-convergence check renders the exact convergent image once more at 2048
+// and 4096 steps (--refcheck N: up to N steps, 0: off) and compares 256 (the sweep's), 512 and
+// 2048 steps with the 1024-step reference, and 4096 with 2048 (DIR/refcheck.csv).
 //   bench_accuracy [--out DIR] [--size WxH] [--runs N] [--quick] [--scenes a,b,...] [--match s1,s2,...]
-//                  [--preset scenes/presets/NAME.json]
+//                  [--preset scenes/presets/NAME.json] [--refcheck 4096]
 //   CLOUDS_ACC_SIZE=WxH overrides the default 320x180 as --size does.
 #include <algorithm>
 #include <chrono>
@@ -99,6 +102,12 @@ std::vector<NamedScene> makeScenes(int w, int h) {
   }
   return out;
 }
+
+// the step count of the convergent reference (common_, and own_ in convergent mode): far past the
+// original's 256 (clouds.steps goes up to kMaxConvergentSteps in convergent mode), so that it is
+// converged well below the errors it measures (the reference-convergence check shows how far)
+constexpr int kRefSteps = 1024;
+static_assert(kRefSteps <= clouds::kMaxConvergentSteps);
 
 struct Config {
   Integration mode = Integration::Reference;
@@ -212,9 +221,12 @@ std::vector<Config> makeConfigs(bool quick) {
           cs.push_back(c);
         }
   // the exact renders, both modes, every grid step count: the own references of reference
-  // mode, the common reference (convergent 256) and the convergence tables
+  // mode and the convergence tables; and the convergent one at kRefSteps, the common reference
+  auto exactSteps = steps;
+  exactSteps.push_back(kRefSteps);
   for (Integration m : {Integration::Reference, Integration::Convergent})
-    for (int s : steps) {
+    for (int s : exactSteps) {
+      if (m == Integration::Reference && s > 256) continue;  // the original's range
       Config c;
       c.mode = m;
       c.family = "exact";
@@ -259,10 +271,10 @@ std::vector<Config> makeConfigs(bool quick) {
       c.lightCutoff = lc;
       cs.push_back(c);
     }
-  // references first, so later points find them: the common (convergent 256) and orig
+  // references first, so later points find them: the common (convergent kRefSteps) and orig
   // (reference 128) exact renders, the other exact ones, then the shortcut-free twins
   auto rank = [](const Config& c) {
-    if (c.isExact() && c.mode == Integration::Convergent && c.steps == 256) return 0;
+    if (c.isExact() && c.mode == Integration::Convergent && c.steps == kRefSteps) return 0;
     if (c.isExact() && c.mode == Integration::Reference && c.steps == 128) return 1;
     if (c.isExact()) return 2;
     if (c.shortcutsOff()) return 3;
@@ -330,6 +342,7 @@ std::string fmt(double v, int prec = 4) {
 int main(int argc, char** argv) {
   fs::path outDir = defaultOutDir();
   int W = 320, H = 180, runs = 3;
+  int refcheckMax = 4096;  // the reference-convergence check's largest step count (0: no check)
   bool quick = false;
   std::set<std::string> only;
   std::vector<std::string> match;
@@ -355,6 +368,7 @@ int main(int argc, char** argv) {
     else if (a == "--runs") runs = std::max(1, std::atoi(next().c_str()));
     else if (a == "--quick") quick = true;
     else if (a == "--preset") presets.push_back(next());
+    else if (a == "--refcheck") refcheckMax = std::atoi(next().c_str());
     else if (a == "--match") {
       std::stringstream ss(next());
       for (std::string t; std::getline(ss, t, ',');) match.push_back(t);
@@ -366,7 +380,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_accuracy [--out DIR] [--size WxH] [--runs N] [--quick] [--scenes below,inside,...]\n"
                    "       [--match 'convergent s32 ds2,...' (only configs whose label contains one)]\n"
-                   "       [--preset FILE.json (its clouds settings as one more config)]\n");
+                   "       [--preset FILE.json (its clouds settings as one more config)]\n"
+                   "       [--refcheck N (reference-convergence check up to N steps, 0: off; default 4096)]\n");
       return a == "--help" || a == "-h" ? 0 : 3;
     }
   }
@@ -397,7 +412,7 @@ int main(int argc, char** argv) {
   if (!match.empty()) {
     auto kept = [&](const Config& c) {
       // the common and orig references and the default always run
-      if (c.isExact() && ((c.mode == Integration::Convergent && c.steps == 256) ||
+      if (c.isExact() && ((c.mode == Integration::Convergent && c.steps == kRefSteps) ||
                           (c.mode == Integration::Reference && c.steps == 128)))
         return true;
       if (c.isDefault() || c.family == "preset") return true;
@@ -423,6 +438,13 @@ int main(int argc, char** argv) {
               only.empty() ? scenes.size() : only.size(), runs, outDir.string().c_str());
 
   std::vector<Row> rows;
+  struct RefCheck {
+    std::string scene;
+    int steps, against;
+    Err e;
+    double time;  // one render of `steps` (s), untimed runs aside
+  };
+  std::vector<RefCheck> refChecks;
   const auto t0 = std::chrono::steady_clock::now();
   for (const auto& ns : scenes) {
     if (!only.empty() && !only.count(ns.name)) continue;
@@ -505,7 +527,7 @@ int main(int argc, char** argv) {
       }
       pending.emplace_back(rows.size() - 1, std::move(cp));
       // compare once the references are there (the first two points are the common and orig ones)
-      const std::pair<int, int> kc{int(Integration::Convergent), 256}, ko{int(Integration::Reference), 128};
+      const std::pair<int, int> kc{int(Integration::Convergent), kRefSteps}, ko{int(Integration::Reference), 128};
       if (!refs.count(kc) || !refs.count(ko)) continue;
       for (auto& [i, p] : pending) {
         Row& rr = rows[i];
@@ -520,6 +542,47 @@ int main(int argc, char** argv) {
       }
       pending.clear();
       std::fflush(stdout);
+    }
+    // ---- reference convergence: is the kRefSteps reference converged? One render each of the
+    // exact convergent image at 512, 2048 and 4096 steps (256 from the sweep), against kRefSteps
+    // (4096 against 2048).
+    if (refcheckMax > 0) {
+      std::map<int, CheckPlate> ex;
+      std::map<int, double> exTime;
+      for (const Row& r : rows)
+        if (r.scene == ns.name && r.cfg.isExact() && r.cfg.mode == Integration::Convergent) exTime[r.cfg.steps] = r.time;
+      for (auto& [k, p] : refs)
+        if (k.first == int(Integration::Convergent)) ex[k.second] = p;
+      auto exact = [&](int st) -> const CheckPlate& {
+        if (!ex.count(st)) {
+          Config c;
+          c.mode = Integration::Convergent;
+          c.family = "exact";
+          c.steps = st;
+          c.downsample = 1;
+          c.jitter = Jitter::Off;
+          c.bigSteps = false;
+          c.earlyTermination = 1.f;
+          const Scene s = sceneOf(c);
+          const auto a = std::chrono::steady_clock::now();
+          Plate plate = renderPlate(s, *textures);
+          exTime[st] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+          ex[st] = CheckPlate{plate.width, plate.height, std::move(plate.rgba), s.camera};
+        }
+        return ex.at(st);
+      };
+      std::vector<std::pair<int, int>> pairs;
+      for (int st : {256, 512, 2048})
+        if (st <= refcheckMax) pairs.push_back({st, kRefSteps});
+      if (4096 <= refcheckMax) pairs.push_back({4096, 2048});
+      for (auto [st, against] : pairs) {
+        const CheckPlate& ref = exact(against);
+        RefCheck rc{ns.name, st, against, compare(ref, exact(st)), exTime.at(st)};
+        refChecks.push_back(rc);
+        std::printf("%-8s refcheck convergent exact s%d vs s%d: rmse %.3e max %.3e flip %.5f (%.3f s)\n",
+                    ns.name.c_str(), st, against, rc.e.rmse, rc.e.maxAbs, rc.e.flip, rc.time);
+        std::fflush(stdout);
+      }
     }
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -754,16 +817,31 @@ int main(int argc, char** argv) {
     }
   }
 
+  // ---- the reference's own convergence ---------------------------------------------------------
+  if (!refChecks.empty()) {
+    md << "\n## Reference convergence: exact convergent renders against the " << kRefSteps
+       << "-step reference (4096 against 2048)\n\n";
+    md << "| scene | steps | against | RMSE | max abs | FLIP | time s (one render) |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+    for (const auto& rc : refChecks)
+      md << "| " << rc.scene << " | " << rc.steps << " | " << rc.against << " | " << fmt(rc.e.rmse, 3) << " | "
+         << fmt(rc.e.maxAbs, 3) << " | " << fmt(rc.e.flip, 3) << " | " << fmt(rc.time, 3) << " |\n";
+    std::ofstream f(outDir / "refcheck.csv");
+    f << "scene,steps,against,rmse,relmse,maxabs,flip,time_s,width,height\n";
+    for (const auto& rc : refChecks)
+      f << rc.scene << "," << rc.steps << "," << rc.against << "," << rc.e.rmse << "," << rc.e.relMse << ","
+        << rc.e.maxAbs << "," << rc.e.flip << "," << rc.time << "," << W << "," << H << "\n";
+  }
+
   // ---- convergence of the convergent mode: exact renders (ds1, jitter off, no march shortcut)
-  // against 256 steps ------------------------------------------------------------------------
-  md << "\n## Convergent mode: error against 256 steps (exact renders: downsample 1, jitter off, no big steps, "
-        "no early termination)\n\n";
-  md << "| scene | RMSE 16 | 32 | 64 | 128 | slope log RMSE / log steps | monotonic |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  // against kRefSteps ------------------------------------------------------------------------
+  md << "\n## Convergent mode: error against " << kRefSteps
+     << " steps (exact renders: downsample 1, jitter off, no big steps, no early termination; slope over 16-256)\n\n";
+  md << "| scene | RMSE 16 | 32 | 64 | 128 | 256 | slope log RMSE / log steps | monotonic |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   auto convRow = [&](const std::string& label, Integration mode, auto errOf) {
     for (const auto& sn : sceneNames) {
       std::vector<double> xs, ys;
       for (const Row& r : rows)
-        if (r.scene == sn && r.cfg.mode == mode && r.cfg.family == "exact" && r.cfg.steps < 256) {
+        if (r.scene == sn && r.cfg.mode == mode && r.cfg.family == "exact" && r.cfg.steps <= 256) {
           xs.push_back(std::log(double(r.cfg.steps)));
           ys.push_back(errOf(r));
         }
@@ -782,10 +860,11 @@ int main(int argc, char** argv) {
   };
   convRow("", Integration::Convergent, [](const Row& r) { return r.common.rmse; });
   md << "\nThe same in mean FLIP:\n\n";
-  md << "| scene | FLIP 16 | 32 | 64 | 128 | slope | monotonic |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  md << "| scene | FLIP 16 | 32 | 64 | 128 | 256 | slope | monotonic |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   convRow(" (FLIP)", Integration::Convergent, [](const Row& r) { return r.common.flip; });
-  md << "\nFor contrast, reference mode against the same convergent 256-step render (it converges to a different image):\n\n";
-  md << "| scene | RMSE 16 | 32 | 64 | 128 | slope | monotonic |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  md << "\nFor contrast, reference mode against the same convergent " << kRefSteps
+     << "-step render (it converges to a different image):\n\n";
+  md << "| scene | RMSE 16 | 32 | 64 | 128 | 256 | slope | monotonic |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
   convRow(" (reference mode)", Integration::Reference, [](const Row& r) { return r.common.rmse; });
 
   {
