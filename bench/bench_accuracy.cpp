@@ -36,6 +36,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -307,6 +308,31 @@ struct Row {
   Err cut{NAN, NAN, NAN, NAN};  // against the twin with light_cutoff 0 (points with a cutoff only)
   double cutTime = NAN, cutCpu = NAN, cutSamplesPerPx = NAN;
   size_t cutTwin = size_t(-1);  // that twin's row
+};
+
+/// A config's means over the scenes against its twin (the same settings with one switch
+/// reverted): time and CPU as geometric means of the ratios, samples as the ratio of the sums,
+/// the errors against the twin (max: the largest), and the point's own and common errors.
+struct TwinAgg {
+  Config cfg;
+  double logTime = 0, logCpu = 0, samples = 0, twinSamples = 0, rmse = 0, relMse = 0, maxAbs = 0, flip = 0, own = 0,
+         common = 0, commonFlip = 0;
+  int n = 0;
+  void add(const Row& r, const Err& vsTwin, double twinTime, double twinCpu, double twinSamplesPerPx) {
+    cfg = r.cfg;
+    logTime += std::log(r.time / twinTime);
+    logCpu += std::log(r.cpu / twinCpu);
+    samples += r.samplesPerPx;
+    twinSamples += twinSamplesPerPx;
+    rmse += vsTwin.rmse;
+    relMse += vsTwin.relMse;
+    maxAbs = std::max(maxAbs, vsTwin.maxAbs);
+    flip += vsTwin.flip;
+    own += r.own.rmse;
+    common += r.common.rmse;
+    commonFlip += r.common.flip;
+    ++n;
+  }
 };
 
 double median(std::vector<double> v) {
@@ -726,13 +752,7 @@ int main(int argc, char** argv) {
   // ---- the march shortcuts: each point against its twin with big steps off and no early
   // termination (same everything else): time and samples saved, error added -----------------
   {
-    struct ShortAgg {
-      Config cfg;
-      double logTime = 0, logCpu = 0, samples = 0, twinSamples = 0, rmse = 0, relMse = 0, maxAbs = 0, flip = 0, own = 0,
-             common = 0, commonFlip = 0;
-      int n = 0;
-    };
-    std::map<Config, ShortAgg> sa;
+    std::map<Config, TwinAgg> sa;
     for (const Row& r : rows) {
       if (std::isnan(r.shortcut.rmse)) continue;
       // the shortcut family's three bases (grid, exact and default points included: the
@@ -743,20 +763,7 @@ int main(int argc, char** argv) {
                         (r.cfg.mode == Integration::Convergent && r.cfg.steps == 64 && r.cfg.downsample == 2 &&
                          r.cfg.jitter == Jitter::Off);
       if (!base || r.cfg.slow || r.cfg.rus) continue;
-      ShortAgg& a = sa[r.cfg];
-      a.cfg = r.cfg;
-      a.logTime += std::log(r.time / r.twinTime);
-      a.logCpu += std::log(r.cpu / r.twinCpu);
-      a.samples += r.samplesPerPx;
-      a.twinSamples += r.twinSamplesPerPx;
-      a.rmse += r.shortcut.rmse;
-      a.relMse += r.shortcut.relMse;
-      a.maxAbs = std::max(a.maxAbs, r.shortcut.maxAbs);
-      a.flip += r.shortcut.flip;
-      a.own += r.own.rmse;
-      a.common += r.common.rmse;
-      a.commonFlip += r.common.flip;
-      ++a.n;
+      sa[r.cfg].add(r, r.shortcut, r.twinTime, r.twinCpu, r.twinSamplesPerPx);
     }
     md << "\n## The march shortcuts: each point against the same settings with big steps off and early "
           "termination 1 (means over the scenes; time: geometric mean of the ratio; max: largest over the scenes)\n\n";
@@ -776,31 +783,13 @@ int main(int argc, char** argv) {
 
   // ---- light_cutoff: each point with a cutoff against the same settings with light_cutoff 0 --
   {
-    struct CutAgg {
-      Config cfg;
-      double logTime = 0, logCpu = 0, samples = 0, twinSamples = 0, rmse = 0, relMse = 0, maxAbs = 0, flip = 0,
-             common = 0, commonFlip = 0, twinCommon = 0, twinCommonFlip = 0;
-      int n = 0;
-    };
-    std::map<Config, CutAgg> ca;
+    std::map<Config, TwinAgg> ca;
+    std::map<Config, std::pair<double, double>> twinCommon;  // the twins' common RMSE and FLIP, summed
     for (const Row& r : rows) {
       if (r.cutTwin == size_t(-1)) continue;
-      const Row& t = rows[r.cutTwin];
-      CutAgg& a = ca[r.cfg];
-      a.cfg = r.cfg;
-      a.logTime += std::log(r.time / r.cutTime);
-      a.logCpu += std::log(r.cpu / r.cutCpu);
-      a.samples += r.samplesPerPx;
-      a.twinSamples += r.cutSamplesPerPx;
-      a.rmse += r.cut.rmse;
-      a.relMse += r.cut.relMse;
-      a.maxAbs = std::max(a.maxAbs, r.cut.maxAbs);
-      a.flip += r.cut.flip;
-      a.common += r.common.rmse;
-      a.commonFlip += r.common.flip;
-      a.twinCommon += t.common.rmse;
-      a.twinCommonFlip += t.common.flip;
-      ++a.n;
+      ca[r.cfg].add(r, r.cut, r.cutTime, r.cutCpu, r.cutSamplesPerPx);
+      twinCommon[r.cfg].first += rows[r.cutTwin].common.rmse;
+      twinCommon[r.cfg].second += rows[r.cutTwin].common.flip;
     }
     md << "\n## light_cutoff: each point against the same settings with light_cutoff 0 (means over the scenes; "
           "time: geometric mean of the ratio; max: largest over the scenes)\n\n";
@@ -813,7 +802,8 @@ int main(int argc, char** argv) {
       md << "| " << a.cfg.label() << " | " << fmt(std::exp(a.logTime / n), 3) << " | " << fmt(std::exp(a.logCpu / n), 3)
          << " | " << fmt(a.samples / a.twinSamples, 3) << " | " << fmt(a.rmse / n) << " | " << fmt(a.relMse / n)
          << " | " << fmt(a.maxAbs, 3) << " | " << fmt(a.flip / n) << " | " << fmt(a.common / n) << " ("
-         << fmt(a.twinCommon / n) << ") | " << fmt(a.commonFlip / n) << " (" << fmt(a.twinCommonFlip / n) << ") |\n";
+         << fmt(twinCommon[k].first / n) << ") | " << fmt(a.commonFlip / n) << " (" << fmt(twinCommon[k].second / n)
+         << ") |\n";
     }
   }
 
