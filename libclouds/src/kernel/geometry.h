@@ -34,20 +34,26 @@ inline Vec3<typename L::F> sphereHit(const Vec3<typename L::F>& ro, const Vec3<t
   return ro + rd * t;
 }
 
-/// Distance to the shell at altitude `alt` above the planet along rd from the camera, with
-/// sphere_hit's root choice (0 where it returns ro), formed so that it stays accurate at any
-/// planet size: the constant term from altitude differences, c = |q.xz|^2 + (q.y - alt)(2R +
-/// q.y + alt), instead of |ro - C|^2 - r^2, and everything in double (one per ray and shell).
-inline float shellDistance(const ShaderUniforms& u, float rdx, float rdy, float rdz, double alt) {
+/// The quadratic a t^2 + 2 bh t + c = 0 of the point p + t d (world, double) on the shell at
+/// altitude `alt` above the planet, formed so that it stays accurate at any planet size: the
+/// constant term from altitude differences, c = |q.xz|^2 + (q.y - alt)(2R + q.y + alt) with
+/// q = p - zero_point, instead of |p - C|^2 - r^2; a = |d|^2 (1 to within float rounding for
+/// a unit float direction, which matters at thousands of kilometres).
+struct ShellQuadratic {
+  double a, bh, c;  ///< bh = b / 2
+};
+inline ShellQuadratic shellQuadratic(const ShaderUniforms& u, const double p[3], const double d[3], double alt) {
   const double R = u.sphereSize;
-  const double qx = double(u.cameraPos.x) - u.zeroPoint.x, qy = double(u.cameraPos.y) - u.zeroPoint.y,
-               qz = double(u.cameraPos.z) - u.zeroPoint.z;
-  const double dx = rdx, dy = rdy, dz = rdz;
-  // a t^2 + 2 bh t + c = 0 with a = |rd|^2 (1 to within float rounding, which matters at
-  // thousands of kilometres)
-  const double a = dx * dx + dy * dy + dz * dz;
-  const double bh = dx * qx + dy * (qy + R) + dz * qz;  // b / 2
-  const double c = qx * qx + qz * qz + (qy - alt) * (2.0 * R + qy + alt);
+  const double qx = p[0] - u.zeroPoint.x, qy = p[1] - u.zeroPoint.y, qz = p[2] - u.zeroPoint.z;
+  return {d[0] * d[0] + d[1] * d[1] + d[2] * d[2], d[0] * qx + d[1] * (qy + R) + d[2] * qz,
+          qx * qx + qz * qz + (qy - alt) * (2.0 * R + qy + alt)};
+}
+
+/// Distance to the shell at altitude `alt` along rd from the camera, with sphere_hit's root
+/// choice (0 where it returns ro), from the robust quadratic above (one per ray and shell).
+inline float shellDistance(const ShaderUniforms& u, float rdx, float rdy, float rdz, double alt) {
+  const double p[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z}, d[3] = {rdx, rdy, rdz};
+  const auto [a, bh, c] = shellQuadratic(u, p, d, alt);
   const double D = 4.0 * (bh * bh - a * c);  // the shader's discriminant b^2 - 4ac
   if (D < 0.0) return 0.f;
   if (std::fabs(D) - 0.00005 <= 0.0) return float(-bh / a);  // tangent point

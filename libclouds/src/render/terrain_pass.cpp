@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "kernel/density.h"
+#include "kernel/geometry.h"
 #include "render/isa.h"
 #include "render/sky.h"
 #include "render/tile_kernel.h"
@@ -23,15 +25,11 @@ namespace {
 
 using L = kernel::ScalarLanes;
 
-/// Distances along unit-ish d from point p (world) to the shell at altitude alt, in double
-/// (the altitude-difference form of kernel/geometry.h); false when the line misses it.
+/// Distances along d from point p (world) to the shell at altitude alt, in double (the robust
+/// quadratic of kernel/geometry.h); false when the line misses it.
 bool shellRoots(const kernel::ShaderUniforms& u, const double p[3], const double d[3], double alt, double& t0,
                 double& t1) {
-  const double R = u.sphereSize;
-  const double qx = p[0] - u.zeroPoint.x, qy = p[1] - u.zeroPoint.y, qz = p[2] - u.zeroPoint.z;
-  const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-  const double bh = d[0] * qx + d[1] * (qy + R) + d[2] * qz;
-  const double c = qx * qx + qz * qz + (qy - alt) * (2.0 * R + qy + alt);
+  const auto [a, bh, c] = kernel::shellQuadratic(u, p, d, alt);
   const double D = bh * bh - a * c;
   if (D < 0) return false;
   const double s = std::sqrt(D), q = bh > 0 ? -(bh + s) : -(bh - s);
@@ -73,12 +71,10 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
   cull_ = HorizonCull(heights, eye);
   // A terrain no ray of the view can reach (the camera looks over it) costs its heights and
   // nothing more: no Embree device or BVH, no shadow map; every ray sees the sky.
-  if (frustumPassesOver(makeCameraFrame(scene.camera, scene.width, scene.height), cull_)) {
-    buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return;
-  }
-  terrain_ = Terrain::create(std::move(heights), *scene.terrain);
+  if (!frustumPassesOver(makeCameraFrame(scene.camera, scene.width, scene.height), cull_))
+    terrain_ = Terrain::create(std::move(heights), *scene.terrain);
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!terrain_) return;
   // ---- cloud-shadow map over the terrain's footprint ------------------------------------
   const auto lo = terrain_->boundsMin(), hi = terrain_->boundsMax();
   const int n = kShadowMapSize;
@@ -122,11 +118,7 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
 
 TerrainPass::~TerrainPass() = default;
 
-TerrainPass::TraceStats TerrainPass::traceStats() const {
-  if (!terrain_) return {};
-  const Terrain::TraceStats t = terrain_->traceStats();
-  return {t.seconds, t.rays};
-}
+Terrain::TraceStats TerrainPass::traceStats() const { return terrain_ ? terrain_->traceStats() : Terrain::TraceStats{}; }
 
 float TerrainPass::cloudShadow(float x, float z) const {
   const int n = shadow_.size;
@@ -143,26 +135,24 @@ float TerrainPass::cloudShadow(float x, float z) const {
 void TerrainPass::traceDepth(const void* selfPtr, int n, const float* dx, const float* dy, const float* dz,
                              const bool* needed, float* depth) {
   const auto& self = *static_cast<const TerrainPass*>(selfPtr);
+  std::fill(depth, depth + n, self.skyDepth_);
+  if (!self.terrain_) return;
   const kernel::Vec3<float> o = self.u_.cameraPos;
   constexpr int P = Terrain::kMaxPacket;
-  float ox[P], oy[P], oz[P], lx[P], ly[P], lz[P];
+  float ox[P], oy[P], oz[P], lx[P], ly[P], lz[P], t[P];
   int lane[P];
-  int live = 0;  // the needed rays that may hit, packed (over the horizon or off the box: sky)
+  int live = 0;  // the needed rays that may hit, packed (the rest pass over the horizon: sky)
   for (int k = 0; k < n; ++k) {
-    depth[k] = self.skyDepth_;
-    if (!self.terrain_ || !needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k]) || !self.terrain_->mayHit(o.x, o.y, o.z, dx[k], dy[k], dz[k]))
-      continue;
+    if (!needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k])) continue;
     ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
     lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];
     lane[live++] = k;
   }
   if (live == 0) return;
-  float t[P];
   self.terrain_->intersect(live, ox, oy, oz, lx, ly, lz, t, nullptr, nullptr, nullptr);
   for (int k = 0; k < live; ++k)
     if (std::isfinite(t[k])) depth[lane[k]] = t[k];
 }
-
 
 void TerrainPass::compose(const Scene& scene, Plate& plate) const {
   const int w = plate.width, h = plate.height;
@@ -187,60 +177,56 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
   // that may hit are traced (the horizon cull), and only the hits are shaded, all packed
   // densely (so are the shadow rays of a row: Terrain::shadeGround).
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<float> scratch(size_t(w) * 23);
+    // per pixel of the row: the background colour (sky, then ground where hit), the hit
+    // distance (0: a miss) and the cloud shadow; packed: the rays traced, then the hits
+    std::vector<float> scratch(size_t(w) * 26);
     std::vector<int> which(static_cast<size_t>(w));
     float* f = scratch.data();
-    float *sr = f, *sg = sr + w, *sb = sg + w, *t = sb + w;  // per pixel: sky colour, hit distance
-    float *ox = t + w, *oy = ox + w, *oz = oy + w, *dx = oz + w, *dy = dx + w, *dz = dy + w;  // packed
-    float *nx = dz + w, *ny = nx + w, *nz = ny + w, *px = nz + w, *py = px + w, *pz = py + w, *tr = pz + w;
-    float *hsr = tr + w, *hsg = hsr + w, *hsb = hsg + w, *r = hsb + w, *g = r + w;
-    float* b = g + w;
+    auto next = [&] { return std::exchange(f, f + w); };
+    float *bgR = next(), *bgG = next(), *bgB = next(), *dist = next(), *shadow = next();
+    float *ox = next(), *oy = next(), *oz = next(), *dx = next(), *dy = next(), *dz = next(), *t = next();
+    float *nx = next(), *ny = next(), *nz = next(), *hx = next(), *hy = next(), *hz = next(), *hd = next();
+    float *tr = next(), *sr = next(), *sg = next(), *sb = next(), *r = next(), *g = next(), *b = next();
     for (int y = rows.begin(); y != rows.end(); ++y) {
       int live = 0;
       for (int k = 0; k < w; ++k) {
         kernel::Vec3<float> d = kernel::cameraDirection(cam, (k + 0.5) / w, 1.0 - (y + 0.5) / h);
         kernel::Vec3<float> sky = skyColor(d);
-        sr[k] = sky.x, sg[k] = sky.y, sb[k] = sky.z;
-        t[k] = 0.f;  // 0: a miss
+        bgR[k] = sky.x, bgG[k] = sky.y, bgB[k] = sky.z;
+        dist[k] = 0.f;
         if (!terrain_ || cull_.surelyMisses(d.x, d.y, d.z)) continue;
         ox[live] = u.cameraPos.x, oy[live] = u.cameraPos.y, oz[live] = u.cameraPos.z;
         dx[live] = d.x, dy[live] = d.y, dz[live] = d.z;
         which[size_t(live++)] = k;
       }
-      float* lt = px;  // (px is free until the hits are packed, below)
-      if (live > 0) terrain_->intersect(live, ox, oy, oz, dx, dy, dz, lt, nx, ny, nz);
-      int hits = 0;
+      if (live > 0) terrain_->intersect(live, ox, oy, oz, dx, dy, dz, t, nx, ny, nz);
+      int hits = 0;  // the hits, packed over the traced rays (which[] too)
       for (int k = 0; k < live; ++k) {
-        if (!std::isfinite(lt[k])) continue;
+        if (!std::isfinite(t[k])) continue;
         const int i = which[size_t(k)];
-        const float d = lt[k];
         which[size_t(hits)] = i;
-        t[i] = d;
+        dist[i] = hd[hits] = t[k];
         nx[hits] = nx[k], ny[hits] = ny[k], nz[hits] = nz[k];
-        ox[hits] = ox[k] + dx[k] * d;  // (ox, oy, oz become the hit points)
-        oy[hits] = oy[k] + dy[k] * d;
-        oz[hits] = oz[k] + dz[k] * d;
-        dx[hits] = d;  // (dx becomes the distance)
-        tr[hits] = cloudShadow(ox[hits], oz[hits]);
-        hsr[hits] = sr[i], hsg[hits] = sg[i], hsb[hits] = sb[i];
+        hx[hits] = ox[k] + dx[k] * t[k], hy[hits] = oy[k] + dy[k] * t[k], hz[hits] = oz[k] + dz[k] * t[k];
+        shadow[i] = tr[hits] = cloudShadow(hx[hits], hz[hits]);
+        sr[hits] = bgR[i], sg[hits] = bgG[i], sb[hits] = bgB[i];
         ++hits;
       }
-      Terrain::GroundRays rays{ox, oy, oz, nx, ny, nz, dx, tr, hsr, hsg, hsb};
-      if (hits > 0) terrain_->shadeGround(hits, rays, light, r, g, b);
+      if (hits > 0) {
+        Terrain::GroundRays rays{hx, hy, hz, nx, ny, nz, hd, tr, sr, sg, sb};
+        terrain_->shadeGround(hits, rays, light, r, g, b);
+      }
       for (int k = 0; k < hits; ++k) {
         const int i = which[size_t(k)];
-        sr[i] = r[k], sg[i] = g[k], sb[i] = b[k];  // the ground replaces the sky
-        px[k] = tr[k];
+        bgR[i] = r[k], bgG[i] = g[k], bgB[i] = b[k];  // the ground replaces the sky
       }
-      float* shadowOf = px;  // per hit, in hit order
-      int next = 0;
       for (int k = 0; k < w; ++k) {
         const size_t i = size_t(y) * w + k;
-        const bool hit = t[k] > 0.f;
+        const bool hit = dist[k] > 0.f;
         float* cloud = &plate.rgba[i * 4];
         // hold the plate out where the terrain is nearer than the first cloud sample
-        if (hit && t[k] < plate.cloudDistance[i]) cloud[0] = cloud[1] = cloud[2] = cloud[3] = 0.f;
-        float bg[3] = {sr[k], sg[k], sb[k]};
+        if (hit && dist[k] < plate.cloudDistance[i]) cloud[0] = cloud[1] = cloud[2] = cloud[3] = 0.f;
+        float bg[3] = {bgR[k], bgG[k], bgB[k]};
         if (!hit && scene.background.kind == BackgroundKind::Color)
           for (int c = 0; c < 3; ++c) bg[c] = scene.background.color[c];
         else if (!hit && transparent)
@@ -248,8 +234,8 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         float* out = &plate.beauty[i * 4];
         for (int c = 0; c < 3; ++c) out[c] = bg[c] * (1.f - cloud[3]) + cloud[c];
         out[3] = (transparent && !hit) ? cloud[3] : 1.f;
-        plate.depth[i] = hit ? t[k] : skyDepth_;
-        plate.cloudShadow[i] = hit ? shadowOf[next++] : 1.f;
+        plate.depth[i] = hit ? dist[k] : skyDepth_;
+        plate.cloudShadow[i] = hit ? shadow[k] : 1.f;
       }
     }
   });

@@ -1,7 +1,6 @@
 // The terrain's part of a plate (issue: terrain through Embree): depth for the march, the
 // cloud-shadow map, and the full-resolution beauty, depth and cloud-shadow images.
 #pragma once
-#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -9,10 +8,9 @@
 #include "kernel/types.h"
 #include "render/camera.h"
 #include "terrain/horizon_cull.h"
+#include "terrain/terrain.h"
 
 namespace clouds {
-
-class Terrain;
 
 class TerrainPass {
  public:
@@ -49,12 +47,8 @@ class TerrainPass {
 
   /// Wall seconds the constructor spent on the heightfield and its BVH (the rest of it is the shadow map).
   double buildSeconds() const { return buildSeconds_; }
-  /// The terrain's ray-query counters (Terrain::traceStats).
-  struct TraceStats {
-    double seconds = 0;
-    int64_t rays = 0;
-  };
-  TraceStats traceStats() const;
+  /// The terrain's ray-query counters (none where it was not built).
+  Terrain::TraceStats traceStats() const;
 
  private:
   const kernel::ShaderUniforms& u_;
