@@ -18,10 +18,16 @@ double diamond(double x, double z) {
   return x < 0 ? 2.0 - z / (-x - z) : 3.0 + x / (x - z);
 }
 
-/// Sector of a diamond angle (any real: wrapped onto the table).
-int sectorOf(double a) {
-  const int s = int(std::floor(a * (HorizonCull::kBins / 4.0)));
-  return ((s % HorizonCull::kBins) + HorizonCull::kBins) % HorizonCull::kBins;
+/// Sector k of the unwrapped diamond axis, wrapped onto the table.
+int wrapSector(int k) { return ((k % HorizonCull::kBins) + HorizonCull::kBins) % HorizonCull::kBins; }
+
+/// The sector of a diamond angle on the unwrapped axis (wrapSector puts it on the table).
+int unwrappedSector(double a) { return int(std::floor(a * (HorizonCull::kBins / 4.0))); }
+
+/// Nearest horizontal distance from the eye (the origin) to the footprint [x0, x1] x [z0, z1].
+double nearestDistance(double x0, double x1, double z0, double z1) {
+  const double nx = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), nz = z0 > 0 ? z0 : (z1 < 0 ? -z1 : 0.0);
+  return std::sqrt(nx * nx + nz * nz);
 }
 
 }  // namespace
@@ -30,10 +36,9 @@ HorizonCull::HorizonCull(const Heightfield& hf, const float eye[3]) {
   bound_.assign(kBins, -kInf);
   const double ex = eye[0], ey = eye[1], ez = eye[2];
   // Raise the bound of every sector the footprint [x0, x1] x [z0, z1] (eye-relative) spans
-  // to the tangent its surface gives. Returns the footprint's nearest horizontal distance.
+  // to the tangent its surface gives: its highest point `top`, capped by `slope`.
   auto footprint = [&](double x0, double x1, double z0, double z1, double top, double slope) {
-    const double nxd = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), nzd = z0 > 0 ? z0 : (z1 < 0 ? -z1 : 0.0);
-    const double nearest = std::sqrt(nxd * nxd + nzd * nzd);
+    const double nearest = nearestDistance(x0, x1, z0, z1);
     const double fx = std::max(std::fabs(x0), std::fabs(x1)), fz = std::max(std::fabs(z0), std::fabs(z1));
     const double farthest = std::sqrt(fx * fx + fz * fz);
     const double rise = top - ey;
@@ -55,10 +60,9 @@ HorizonCull::HorizonCull(const Heightfield& hf, const float eye[3]) {
         if (d < -2) d += 4;
         lo = std::min(lo, d), hi = std::max(hi, d);
       }
-    const int first = int(std::floor((ac + lo) * (kBins / 4.0))) - 1;  // one sector of margin each side
-    const int last = int(std::floor((ac + hi) * (kBins / 4.0))) + 1;
+    const int first = unwrappedSector(ac + lo) - 1, last = unwrappedSector(ac + hi) + 1;  // a sector of margin
     for (int k = first; k <= last; ++k) {
-      float& b = bound_[size_t(((k % kBins) + kBins) % kBins)];
+      float& b = bound_[size_t(wrapSector(k))];
       b = std::max(b, t);
     }
   };
@@ -69,8 +73,7 @@ HorizonCull::HorizonCull(const Heightfield& hf, const float eye[3]) {
       const int i1 = std::min(bi + kBlock, cellsX), j1 = std::min(bj + kBlock, cellsZ);
       const double x0 = double(hf.vertexX(bi)) - ex, x1 = double(hf.vertexX(i1)) - ex;
       const double z0 = double(hf.vertexZ(bj)) - ez, z1 = double(hf.vertexZ(j1)) - ez;
-      const double nxd = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), nzd = z0 > 0 ? z0 : (z1 < 0 ? -z1 : 0.0);
-      if (nxd * nxd + nzd * nzd > 4.0 * blockDiagonal * blockDiagonal) {
+      if (nearestDistance(x0, x1, z0, z1) > 2.0 * blockDiagonal) {
         float top = -kInf;
         for (int j = bj; j <= j1; ++j)
           for (int i = bi; i <= i1; ++i) top = std::max(top, hf.at(i, j));
@@ -114,8 +117,8 @@ bool HorizonCull::surelyMisses(float dx, float dy, float dz) const {
   const double h = std::sqrt(double(dx) * dx + double(dz) * dz);
   if (!(h > 0) || !std::isfinite(dy)) return false;
   const double tangent = double(dy) / h;
-  const int s = sectorOf(diamond(double(dx), double(dz)));
-  const float b = std::max({bound_[size_t((s + kBins - 1) % kBins)], bound_[size_t(s)], bound_[size_t((s + 1) % kBins)]});
+  const int s = unwrappedSector(diamond(double(dx), double(dz)));
+  const float b = std::max({bound_[size_t(wrapSector(s - 1))], bound_[size_t(wrapSector(s))], bound_[size_t(wrapSector(s + 1))]});
   return tangent > double(b);
 }
 
