@@ -88,6 +88,16 @@ struct Packet<16> {
   static void occluded(const int* v, RTCScene s, RTCIntersectContext* c, Ray* r) { rtcOccluded16(v, s, c, r); }
 };
 
+/// The context of a packet query: coherent (rtcInitIntersectContext's default, incoherent,
+/// makes Embree traverse a packet lane by lane). The renderer's packets are 4x4 pixel blocks,
+/// runs of a row, and shadow rays sharing the sun's direction; the header comment has the gain.
+RTCIntersectContext packetContext() {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  return ctx;
+}
+
 /// Lane k of a packet ray of any width: origin, direction, parameter range [tnear, tfar].
 template <class R>
 void setLane(R& ray, int k, float ox, float oy, float oz, float dx, float dy, float dz, float tnear, float tfar) {
@@ -341,9 +351,7 @@ void Terrain::intersectPacket(int n, const float* ox, const float* oy, const flo
     rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
   }
   if (any) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // see the header comment: 2.3x faster here
+    RTCIntersectContext ctx = packetContext();
     P::intersect(valid, rtc_->scene, &ctx, &rh);
   }
   for (int k = 0; k < n; ++k) {
@@ -424,9 +432,7 @@ void Terrain::occludedPacket(int n, const float* ox, const float* oy, const floa
     }
   }
   if (any) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // (the sun's parallel rays from neighbouring hits)
+    RTCIntersectContext ctx = packetContext();
     P::occluded(valid, rtc_->scene, &ctx, &ray);
   }
   // Embree marks an occluded ray by setting its tfar to -inf.
