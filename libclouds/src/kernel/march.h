@@ -105,14 +105,12 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
         if (deferred->full()) deferred->resolve(u, tx, cosAngle, plan);
       } else {
         Vec3<F> direct{F(0.f), F(0.f), F(0.f)};  // lightCone(...) * 0 is exactly +0 when skipped (plan)
-        if (plan.lightMarch && u.lightCutoff > 0.f) {
-          // behind nearly opaque cloud: no cone, the ray's last one instead
-          const M lit = hit & !(t < F(u.lightCutoff));
+        if (plan.lightMarch) {
+          // with light_cutoff, hits behind nearly opaque cloud take the ray's last cone instead
+          const M lit = u.lightCutoff > 0.f ? hit & !(t < F(u.lightCutoff)) : hit;
           if (any(lit)) direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, lit, samples) * u.sunLightFactor;
           direct = select(lit, direct, lastDirect);
           lastDirect = select(hit, direct, lastDirect);
-        } else if (plan.lightMarch) {
-          direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, hit, samples) * u.sunLightFactor;
         }
         Vec3<F> ambient{lerp(F(u.cloudBaseColor.x), F(u.cloudTopColor.x), h) * u.ambientLightFactor,
                         lerp(F(u.cloudBaseColor.y), F(u.cloudTopColor.y), h) * u.ambientLightFactor,
@@ -168,7 +166,6 @@ inline Vec4<typename L::F> highClouds(const ShaderUniforms& u, const ShaderTextu
   return select(live, res, zero);
 }
 
-/// The whole fragment: ray set-up (§3), march (§4), high layer (§6) and combining (§7).
 /// Where the march of rays rd runs: from rs to re, on the lanes `live`.
 template <class L>
 struct LayerSpan {
@@ -202,6 +199,7 @@ inline LayerSpan<L> layerSpan(const ShaderUniforms& u, const Vec3<typename L::F>
   return s;
 }
 
+/// The whole fragment: ray set-up (§3), march (§4), high layer (§6) and combining (§7).
 template <class L>
 inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
                                const MarchPlan& plan = {}, DeferredLight<L>* deferred = nullptr) {
