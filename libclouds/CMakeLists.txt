@@ -1,7 +1,9 @@
 # libclouds: one file per concept under src/, a small public API under include/clouds/.
 file(GLOB_RECURSE CLOUDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # Shared, so that a consumer of the installed package needs only TBB (the public
-# dependency); OpenImageIO, OpenEXR and the rest stay private.
+# dependency); OpenEXR and the rest stay private. OpenImageIO is not linked at all: the
+# module clouds_oiio below links it, and libclouds loads it on first use
+# (src/io/oiio_plugin.h says why).
 add_library(clouds SHARED ${CLOUDS_SOURCES})
 add_library(libclouds::clouds ALIAS clouds)
 target_include_directories(clouds
@@ -11,14 +13,28 @@ target_include_directories(clouds
 target_compile_options(clouds PRIVATE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 target_link_libraries(clouds
   PUBLIC TBB::tbb
-  PRIVATE glm::glm OpenImageIO::OpenImageIO OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree)
+  PRIVATE glm::glm OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree ${CMAKE_DL_LIBS})
 set_target_properties(clouds PROPERTIES OUTPUT_NAME clouds VERSION ${PROJECT_VERSION})
+
+# libclouds_oiio.so beside libclouds.so, in the build tree and in an installed prefix alike.
+add_library(clouds_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/oiio_images.cpp)
+target_include_directories(clouds_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(clouds_oiio PRIVATE -Wall -Wextra -fvisibility=hidden)
+# Not linked to clouds (that would make a cycle with the dependency below): the few
+# libclouds symbols it uses (clouds::Error, io::fail, ...) bind to the libclouds.so that
+# loaded it, which every process that can load it already has.
+target_link_libraries(clouds_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(clouds_oiio PROPERTIES PREFIX "lib" OUTPUT_NAME clouds_oiio
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# whoever builds libclouds builds the plugin with it (tests and apps load it at run time)
+add_dependencies(clouds clouds_oiio)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS clouds EXPORT libcloudsTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS clouds_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/clouds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT libcloudsTargets NAMESPACE libclouds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libclouds)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/libcloudsConfig.cmake.in

@@ -95,7 +95,10 @@ int main(int argc, char** argv) {
     if (seed) scene.clouds.seed = *seed;
     clouds::validateScene(scene);
     ensureParent(outPath, "--output");
-    if (!previewPath.empty()) ensureParent(previewPath, "--preview");
+    if (!previewPath.empty()) {
+      ensureParent(previewPath, "--preview");
+      clouds::requirePngSupport();  // a missing OpenImageIO plugin fails here, not after the render
+    }
 
     ProgressBar bar(!quiet);
     auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });

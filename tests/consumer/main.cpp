@@ -1,7 +1,10 @@
-// Renders a tiny plate through the installed public API only.
+// Renders a tiny plate through the installed public API only, and writes and reads back a
+// PNG preview (the installed OpenImageIO plugin).
 #include <clouds/clouds.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 int main() {
   clouds::Scene scene = clouds::defaultScene();
@@ -13,5 +16,12 @@ int main() {
   double alpha = 0;
   for (size_t i = 3; i < plate.rgba.size(); i += 4) alpha += plate.rgba[i];
   std::printf("consumer: %dx%d mean alpha %.4f\n", plate.width, plate.height, alpha / (plate.width * plate.height));
-  return plate.width == 32 && alpha > 0 ? 0 : 1;
+  clouds::Image8 png(plate.width, plate.height, 4);
+  for (size_t i = 0; i < png.texels.size(); ++i) png.texels[i] = uint8_t(255.f * std::min(1.f, plate.rgba[i]));
+  const auto file = std::filesystem::temp_directory_path() / "libclouds-consumer.png";
+  clouds::writePng(file, png);
+  const bool same = clouds::readImage8(file).texels == png.texels;
+  std::filesystem::remove(file);
+  std::printf("consumer: PNG round trip %s\n", same ? "ok" : "DIFFERS");
+  return plate.width == 32 && alpha > 0 && same ? 0 : 1;
 }

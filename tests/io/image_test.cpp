@@ -1,6 +1,9 @@
 // 2D images through OpenImageIO: the seed PNG/JPG textures, orientation, PNG metadata and
-// corrupt files.
+// corrupt files; the OpenImageIO plugin loaded only when a format needs it.
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
 
 #include "clouds/image_io.h"
 #include "io_test_util.h"
@@ -179,6 +182,36 @@ TEST_F(Image, PngWriterRefusesBadImages) {
   expectError([&] { writePng(path("e.png"), Image8()); }, {"e.png", "empty"});
   expectError([&] { writePng(path("c.png"), Image8(2, 2, 6)); }, {"c.png", "channels"});
   EXPECT_TRUE(listing().empty());
+}
+
+// Whether the process has OpenImageIO's library mapped.
+bool oiioMapped() {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line))
+    if (line.find("libOpenImageIO") != std::string::npos) return true;
+  return false;
+}
+
+TEST_F(Image, OpenImageIOIsLoadedOnlyWhenAFormatNeedsIt) {
+  // ctest runs each test in its own process, where nothing has loaded it yet; in one
+  // process running many tests an earlier one may have
+  if (::testing::UnitTest::GetInstance()->test_to_run_count() > 1 && oiioMapped())
+    GTEST_SKIP() << "OpenImageIO already loaded by an earlier test in this process";
+  ASSERT_FALSE(oiioMapped()) << "libclouds or the test binary links OpenImageIO (it must load it on demand)";
+  Image8 img(3, 2, 3);
+  for (size_t i = 0; i < img.texels.size(); ++i) img.texels[i] = uint8_t(40 * i);
+  // EXR and TGA are libclouds' own: no OpenImageIO
+  writeTga(path("a.tga"), img);
+  EXPECT_EQ(readImage8(path("a.tga")).texels, img.texels);
+  ImageF f(3, 2, 1);
+  writeImageExr(path("a.exr"), f);
+  EXPECT_EQ(readImage8(path("a.exr")).width, 3);
+  EXPECT_FALSE(oiioMapped());
+  // PNG goes through the plugin, which brings OpenImageIO in
+  writePng(path("a.png"), img);
+  EXPECT_TRUE(oiioMapped());
+  EXPECT_EQ(readImage8(path("a.png")).texels, img.texels);
 }
 
 }  // namespace

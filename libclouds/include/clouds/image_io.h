@@ -50,6 +50,10 @@ void writeVolumeExr(const std::filesystem::path& path, const VolumeF& v, const M
 void writeImageExr(const std::filesystem::path& path, const ImageF& img, const Metadata& metadata = {});
 /// Write an 8-bit image as PNG (row 0 = bottom is written as the bottom row).
 void writePng(const std::filesystem::path& path, const Image8& img, const Metadata& metadata = {});
+/// Throws clouds::Error if PNG (and the other formats read through OpenImageIO) cannot be
+/// used: libclouds loads OpenImageIO as a plugin on first use. A tool that will write a PNG
+/// after long work calls this first, so that a broken installation fails before the work.
+void requirePngSupport();
 /// Write an 8-bit image as uncompressed TGA (bottom row first; 2 channels become grey,grey,grey,alpha).
 void writeTga(const std::filesystem::path& path, const Image8& img);
 
