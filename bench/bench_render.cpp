@@ -11,6 +11,7 @@
 // downsample 1 <= 3 s; peak RSS < 200 MiB. CLOUDS_BENCH_THREADS="1,2,4,8,16" adds one
 // case per thread count (the scaling curve on a many-core machine). See bench/README.md.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -84,6 +85,9 @@ double statusMiB(const char* key) {
 /// Reset the peak RSS (VmHWM) to the current RSS, so that a case's peak excludes the
 /// texture bake and earlier cases (Linux >= 4.0); false where the kernel refuses.
 bool resetPeakRss() {
+  // first hand back what malloc keeps from earlier cases (freed plates and terrain stay
+  // resident in glibc's per-thread arenas), so that a case's peak is its own
+  malloc_trim(0);
   std::ofstream out("/proc/self/clear_refs");
   out << "5";
   out.flush();
@@ -245,8 +249,8 @@ void benchPlate(benchmark::State& state, const std::string& name, Case c, Extra 
   // cores this process kept busy: below the thread count, other work shared the machine
   const double coresUsed = (processCpuSeconds() - cpu0) / total;
   const double peak = peakRssMiB();
-  // VmHWM counts the shared libraries' resident file pages too (clouds links OpenImageIO
-  // and its dependencies); RssFile at the end is a fair estimate of their share.
+  // VmHWM counts the shared libraries' resident file pages too (OpenEXR, TBB, Embree, ...;
+  // OpenImageIO only once a PNG was used); RssFile at the end is a fair estimate of their share.
   const double fileMiB = statusMiB("RssFile:") + std::max(0.0, statusMiB("RssShmem:"));
   if (self) self->seconds = perPlate;
 
@@ -399,7 +403,6 @@ void printReport(std::FILE* out) {
   for (const Result& r : gResults)
     std::fprintf(out, "   %-32s %9.1f %9.1f %9.1f %9.1f\n", r.name.c_str(), r.peakMiB, r.baseMiB, r.peakMiB - r.baseMiB,
                 r.peakAnonMiB);
-  std::fprintf(out, "   process lifetime peak (ru_maxrss, texture bake included): %.1f MiB\n", processPeakMiB());
 
   std::fprintf(out, "\n== anchors: the same shader as GLSL on Mesa llvmpipe (8-wide AVX2, 2 cores)\n");
   if (const Result* r = find("BM_Plate/isa:auto/ds:2"))

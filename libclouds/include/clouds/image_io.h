@@ -52,7 +52,8 @@ void writeImageExr(const std::filesystem::path& path, const ImageF& img, const M
 void writePng(const std::filesystem::path& path, const Image8& img, const Metadata& metadata = {});
 /// Throws clouds::Error if PNG (and the other formats read through OpenImageIO) cannot be
 /// used: libclouds loads OpenImageIO as a plugin on first use. A tool that will write a PNG
-/// after long work calls this first, so that a broken installation fails before the work.
+/// after long work calls this first, so that a missing plugin fails before the work (it
+/// checks the plugin's file; it does not load it, which would cost its memory early).
 void requirePngSupport();
 /// Write an 8-bit image as uncompressed TGA (bottom row first; 2 channels become grey,grey,grey,alpha).
 void writeTga(const std::filesystem::path& path, const Image8& img);

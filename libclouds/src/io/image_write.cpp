@@ -18,7 +18,7 @@ void writePng(const fs::path& path, const Image8& img, const Metadata& metadata)
   io::atomicWrite(path, [&](const fs::path& tmp) { oiio.writePng(tmp, img, metadata); });
 }
 
-void requirePngSupport() { (void)io::oiioPlugin(); }
+void requirePngSupport() { io::checkOiioPlugin(); }
 
 void writeTga(const fs::path& path, const Image8& img) { io::atomicWriteBytes(path, io::encodeTga(img, path)); }
 

@@ -18,10 +18,12 @@ std::filesystem::path ownDirectory() {
   return std::filesystem::path(info.dli_fname).parent_path();
 }
 
+/// Beside libclouds.so: where the build tree and an installed prefix have it.
+std::filesystem::path besidePath() { return ownDirectory() / kOiioPluginFile; }
+
 const OiioPlugin& load() {
-  // beside libclouds.so (the build tree and an installed prefix alike), else wherever the
-  // dynamic loader finds it
-  const std::filesystem::path beside = ownDirectory() / kOiioPluginFile;
+  // beside libclouds.so, else wherever the dynamic loader finds it
+  const std::filesystem::path beside = besidePath();
   std::string tried = beside.string();
   void* module = dlopen(beside.c_str(), RTLD_NOW | RTLD_LOCAL);
   std::string why = module ? "" : dlerror();
@@ -47,6 +49,12 @@ const OiioPlugin& load() {
 const OiioPlugin& oiioPlugin() {
   static const OiioPlugin& plugin = load();  // a failed load throws, and the next call tries again
   return plugin;
+}
+
+void checkOiioPlugin() {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(besidePath(), ec)) return;  // loads when first used
+  (void)oiioPlugin();  // elsewhere: only loading it tells
 }
 
 }  // namespace clouds::io

@@ -39,4 +39,8 @@ inline constexpr const char* kOiioPluginFile = "libclouds_oiio.so";
 /// looked for and why it could not be loaded.
 const OiioPlugin& oiioPlugin();
 
+/// Throws like oiioPlugin() when the plugin cannot be loaded, without loading it (and its
+/// ~125 MiB) where the module is found beside libclouds.so: for a check before long work.
+void checkOiioPlugin();
+
 }  // namespace clouds::io
