@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "clouds/renderer.h"
+#include "render/isa.h"
 #include "render/seed_scene.h"
 
 using namespace clouds;
@@ -135,4 +136,31 @@ TEST(IsaParity, DownsampledDefaultScene) {
   s.height = 41;
   s.clouds.steps = 64;
   expectSameBitsOnEveryIsa(s, "default");
+}
+
+// The float vocabulary itself, on the values scenes rarely produce: each width's bits
+// (NaN payloads included) equal the scalar ones, for every pair of special inputs.
+TEST(IsaParity, MathVocabularyOnSpecialValues) {
+  const float special[] = {NAN, -NAN, 0.f, -0.f, INFINITY, -INFINITY, 1e-40f, -1e-40f, 1.17549435e-38f,
+                           3.4e38f, -3.4e38f, 1e-30f, 0.25f, 0.5f, 0.7f, 1.f, 1.5f, 2.f, -1.f, -0.5f,
+                           127.5f, 128.f, -252.5f, 254.f, 300.f, -104.f, 88.8f, 88.9f, 0.34f, 0.36f,
+                           1073741824.f, -1073741824.f, 5e9f};
+  std::vector<float> x, y;
+  for (float a : special)
+    for (float b : special) x.push_back(a), y.push_back(b);
+  while (x.size() % 16 != 0) x.push_back(0.5f), y.push_back(0.25f);
+  const int n = int(x.size());
+  auto run = [&](Isa isa) {
+    std::vector<float> out(size_t(n) * 17);
+    selectMathProbeFunction(isa)(x.data(), y.data(), n, out.data());
+    return out;
+  };
+  const std::vector<float> ref = run(Isa::Scalar);
+  for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
+    if (!isaSupported(isa)) continue;
+    const std::vector<float> got = run(isa);
+    const size_t d = firstDifference(ref, got);
+    EXPECT_EQ(d, ref.size()) << isaName(isa) << ": operation " << d / n << " of (" << x[d % n] << ", " << y[d % n]
+                             << "): " << ref[d] << " vs " << got[d];
+  }
 }

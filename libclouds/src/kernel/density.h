@@ -101,7 +101,7 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
       s = select(erode, remap(s, mod * u.highFreqModifier, 1.f, 0.f, 1.f), s);
     }
   }
-  return gmax(s * u.sampleMultiplier, F(0.f));
+  return maxL(s * u.sampleMultiplier, 0.f);
 }
 
 CLOUDS_KERNEL_END

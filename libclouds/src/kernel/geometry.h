@@ -20,7 +20,7 @@ inline Vec3<typename L::F> sphereHit(const Vec3<typename L::F>& ro, const Vec3<t
   F c = dot(l, l) - radius * radius;
   F D = b * b - 4.f * c;
   // Citardauq form: q = -0.5 (b + sign(b) sqrt(D)), roots q and c/q.
-  F sq = sqrtL(gmax(D, F(0.f)));
+  F sq = sqrtL(maxL(D, 0.f));
   F q = select(b > F(0.f), -0.5f * (b + sq), -0.5f * (b - sq));
   F h1 = q, h2 = c / q;
   F t0 = gmin(h1, h2), t1 = gmax(h1, h2);

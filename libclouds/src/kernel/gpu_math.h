@@ -22,6 +22,15 @@ template <class F>
 inline F gmin(F a, F b) {
   return select(isNaN(a), b, select(isNaN(b), a, select(a < b, a, b)));
 }
+/// maxNum(x, c) and minNum(x, c) for a uniform c, and clamp(x, lo, hi) = minNum(maxNum(x, lo),
+/// hi): the same values as gmax/gmin, in the form a SIMD build does with one vector max or
+/// min (lanes_simd.h overloads these three and saturate; a lane's NaN takes the bound).
+template <class F>
+inline F maxL(F x, float c) { return gmax(x, F(c)); }
+template <class F>
+inline F minL(F x, float c) { return gmin(x, F(c)); }
+template <class F>
+inline F clampL(F x, float lo, float hi) { return minL(maxL(x, lo), hi); }
 /// clamp(x, 0, 1) with saturate(NaN) = 0.
 template <class F>
 inline F saturate(F x) {
@@ -80,7 +89,7 @@ inline void frexpL(float x, float& m, float& e) {
 // split in two factors so that n down to -252 still produces (flushed) results.
 template <class F>
 inline F exp2L(F x) {
-  x = gmin(gmax(x, F(-252.f)), F(254.f));  // NaN -> -252 -> 0; GPU exp2(NaN) is NaN, see callers
+  x = clampL(x, -252.f, 254.f);  // NaN -> -252 -> 0; GPU exp2(NaN) is NaN, see callers
   F n = floorL(x + 0.5f);
   F f = x - n;
   const float ln2 = 0.693147180559945309f;
@@ -102,7 +111,7 @@ inline F exp2L(F x) {
 // part has few enough bits that n*C1 is exact), e^r by a degree-7 Taylor polynomial.
 template <class F>
 inline F expL(F x) {
-  F xc = gmin(gmax(x, F(-104.f)), F(88.8f));
+  F xc = clampL(x, -104.f, 88.8f);
   F n = floorL(xc * 1.44269504088896341f + 0.5f);
   const float C1 = 0.693359375f, C2 = -2.12194440e-4f;
   F r = (xc - n * C1) - n * C2;

@@ -54,6 +54,45 @@ inline xsimd::batch<int32_t, A> toInt(const xsimd::batch<float, A>& x) { return 
 template <class A>
 inline xsimd::batch<float, A> toFloat(const xsimd::batch<int32_t, A>& i) { return xsimd::to_float(i); }
 
+// ---- min/max against a uniform -------------------------------------------------------------
+// x86 max(x, c) is x > c ? x : c and min(x, c) is x < c ? x : c, so a NaN lane (or equal
+// zeros) takes c: exactly the select chains of gpu_math.h's gmax/gmin when c is not NaN,
+// in one instruction instead of five.
+template <class A>
+inline xsimd::batch<float, A> maxps(const xsimd::batch<float, A>& x, const xsimd::batch<float, A>& c) {
+  if constexpr (sizeof(x) == 64) return _mm512_max_ps(x, c);
+  else if constexpr (sizeof(x) == 32) return _mm256_max_ps(x, c);
+  else return _mm_max_ps(x, c);
+}
+template <class A>
+inline xsimd::batch<float, A> minps(const xsimd::batch<float, A>& x, const xsimd::batch<float, A>& c) {
+  if constexpr (sizeof(x) == 64) return _mm512_min_ps(x, c);
+  else if constexpr (sizeof(x) == 32) return _mm256_min_ps(x, c);
+  else return _mm_min_ps(x, c);
+}
+/// gmax(x, NaN) and gmin(x, NaN): x, or the NaN c where x is NaN too.
+template <class A>
+inline xsimd::batch<float, A> byNaNBound(const xsimd::batch<float, A>& x, float c) {
+  return xsimd::select(xsimd::isnan(x), xsimd::batch<float, A>(c), x);
+}
+template <class A>
+inline xsimd::batch<float, A> maxL(const xsimd::batch<float, A>& x, float c) {
+  return c != c ? byNaNBound(x, c) : maxps(x, xsimd::batch<float, A>(c));
+}
+template <class A>
+inline xsimd::batch<float, A> minL(const xsimd::batch<float, A>& x, float c) {
+  return c != c ? byNaNBound(x, c) : minps(x, xsimd::batch<float, A>(c));
+}
+template <class A>
+inline xsimd::batch<float, A> clampL(const xsimd::batch<float, A>& x, float lo, float hi) {
+  return minL(maxL(x, lo), hi);
+}
+/// saturate: NaN -> 0 as the scalar select chain (max(NaN, 0) = 0).
+template <class A>
+inline xsimd::batch<float, A> saturate(const xsimd::batch<float, A>& x) {
+  return minps(maxps(x, xsimd::batch<float, A>(0.f)), xsimd::batch<float, A>(1.f));
+}
+
 // ---- gathers of 8-bit texels -------------------------------------------------------------------
 // A 32-bit gather at byte offsets, masked to the low byte: one instruction for all lanes
 // (texel buffers carry 3 bytes of padding, see texture_views.cpp).

@@ -159,7 +159,7 @@ inline Vec4<typename L::F> highClouds(const ShaderUniforms& u, const ShaderTextu
   auto channel = [&](float sun, float top) {
     F direct = (hg * sun) * sl;
     F ambient = F(top * u.ambientLightFactor * 1.5f);
-    return saturate(gmin(ambient + direct, F(0.7f)) * alto);
+    return saturate(minL(ambient + direct, 0.7f) * alto);
   };
   Vec4<F> res{channel(u.sunColor.x, u.cloudTopColor.x), channel(u.sunColor.y, u.cloudTopColor.y),
               channel(u.sunColor.z, u.cloudTopColor.z), saturate(alto)};

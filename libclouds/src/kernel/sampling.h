@@ -28,7 +28,7 @@ inline auto wrapIndex(F i, int32_t n, Wrap wrap) {
     // makes it right for negative i too); the clamp to +-2^30 keeps NaN and absurd
     // coordinates in int range (NaN -> -2^30 -> texel 0)
     const float lim = 1073741824.f;
-    auto ii = toInt(gmin(gmax(i, F(-lim)), F(lim)));
+    auto ii = toInt(clampL(i, -lim, lim));
     if (wrap == Wrap::Repeat) return ii & (n - 1);
     F m = toFloat(ii & (2 * n - 1));  // period 2n, then reflect the upper half
     return toInt(select(m < F(nf), m, F(2.f * nf - 1.f) - m));
@@ -49,7 +49,7 @@ inline auto wrapIndex(F i, int32_t n, Wrap wrap) {
     w = select(w < F(0.f), w + period, w);
     w = select(w >= F(period), w - period, w);
   }
-  w = gmin(gmax(w, F(0.f)), F(nf - 1.f));
+  w = clampL(w, 0.f, nf - 1.f);
   return toInt(w);
 }
 

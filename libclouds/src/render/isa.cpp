@@ -43,26 +43,33 @@ Isa parseIsa(const std::string& name) {
   throw Error("unknown ISA '" + name + "' (expected scalar, sse4, avx2, avx512 or auto)");
 }
 
-TileFunction selectTileFunction(Isa isa) {
+namespace {
+
+/// The function of the ISA asked for (Isa::Auto: the widest this CPU runs).
+template <class Fn>
+Fn pick(Isa isa, Fn (*scalar)(), Fn (*sse4)(), Fn (*avx2)(), Fn (*avx512)()) {
   const Isa r = resolveIsa(isa);
   if (!isaSupported(r)) throw Error(std::string("this CPU cannot run the ") + isaName(r) + " kernels");
   switch (r) {
-    case Isa::Sse4: return tileFunction_sse4();
-    case Isa::Avx2: return tileFunction_avx2();
-    case Isa::Avx512: return tileFunction_avx512();
-    default: return tileFunction_scalar();
+    case Isa::Sse4: return sse4();
+    case Isa::Avx2: return avx2();
+    case Isa::Avx512: return avx512();
+    default: return scalar();
   }
 }
 
+}  // namespace
+
+TileFunction selectTileFunction(Isa isa) {
+  return pick(isa, tileFunction_scalar, tileFunction_sse4, tileFunction_avx2, tileFunction_avx512);
+}
+
 ShadowFunction selectShadowFunction(Isa isa) {
-  const Isa r = resolveIsa(isa);
-  if (!isaSupported(r)) throw Error(std::string("this CPU cannot run the ") + isaName(r) + " kernels");
-  switch (r) {
-    case Isa::Sse4: return shadowFunction_sse4();
-    case Isa::Avx2: return shadowFunction_avx2();
-    case Isa::Avx512: return shadowFunction_avx512();
-    default: return shadowFunction_scalar();
-  }
+  return pick(isa, shadowFunction_scalar, shadowFunction_sse4, shadowFunction_avx2, shadowFunction_avx512);
+}
+
+MathProbeFunction selectMathProbeFunction(Isa isa) {
+  return pick(isa, mathProbeFunction_scalar, mathProbeFunction_sse4, mathProbeFunction_avx2, mathProbeFunction_avx512);
 }
 
 }  // namespace clouds

@@ -13,11 +13,19 @@ ShadowFunction shadowFunction_scalar();
 ShadowFunction shadowFunction_sse4();
 ShadowFunction shadowFunction_avx2();
 ShadowFunction shadowFunction_avx512();
+/// The float vocabulary of the kernels on given inputs (render/math_probe.h), for tests.
+using MathProbeFunction = void (*)(const float* x, const float* y, int n, float* out);
+MathProbeFunction mathProbeFunction_scalar();
+MathProbeFunction mathProbeFunction_sse4();
+MathProbeFunction mathProbeFunction_avx2();
+MathProbeFunction mathProbeFunction_avx512();
 
 /// The kernel for an ISA; Isa::Auto is the widest this CPU runs. Throws clouds::Error
 /// when the CPU lacks the ISA asked for.
 TileFunction selectTileFunction(Isa isa);
 /// The cloud-shadow kernel of an ISA, chosen the same way.
 ShadowFunction selectShadowFunction(Isa isa);
+/// The math probe of an ISA, chosen the same way.
+MathProbeFunction selectMathProbeFunction(Isa isa);
 
 }  // namespace clouds

@@ -3,6 +3,7 @@
 #define CLOUDS_ISA_NAMESPACE isa_avx2
 #include "kernel/lanes_simd.h"
 #include "render/isa.h"
+#include "render/math_probe.h"
 #include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
 
@@ -10,5 +11,7 @@ namespace clouds {
 
 TileFunction tileFunction_avx2() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx2>>; }
 ShadowFunction shadowFunction_avx2() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::avx2>>; }
+
+MathProbeFunction mathProbeFunction_avx2() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::avx2>>; }
 
 }  // namespace clouds

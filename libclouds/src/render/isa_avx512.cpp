@@ -3,6 +3,7 @@
 #define CLOUDS_ISA_NAMESPACE isa_avx512
 #include "kernel/lanes_simd.h"
 #include "render/isa.h"
+#include "render/math_probe.h"
 #include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
 
@@ -10,5 +11,7 @@ namespace clouds {
 
 TileFunction tileFunction_avx512() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx512bw>>; }
 ShadowFunction shadowFunction_avx512() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::avx512bw>>; }
+
+MathProbeFunction mathProbeFunction_avx512() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::avx512bw>>; }
 
 }  // namespace clouds

@@ -3,6 +3,7 @@
 #define CLOUDS_ISA_NAMESPACE isa_base
 
 #include "render/isa.h"
+#include "render/math_probe.h"
 #include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
 
@@ -10,5 +11,7 @@ namespace clouds {
 
 TileFunction tileFunction_scalar() { return &kernel::renderTileLanes<kernel::ScalarLanes>; }
 ShadowFunction shadowFunction_scalar() { return &kernel::cloudShadowLanes<kernel::ScalarLanes>; }
+
+MathProbeFunction mathProbeFunction_scalar() { return &kernel::mathProbeLanes<kernel::ScalarLanes>; }
 
 }  // namespace clouds

@@ -3,6 +3,7 @@
 #define CLOUDS_ISA_NAMESPACE isa_sse4
 #include "kernel/lanes_simd.h"
 #include "render/isa.h"
+#include "render/math_probe.h"
 #include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
 
@@ -10,5 +11,7 @@ namespace clouds {
 
 TileFunction tileFunction_sse4() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::sse4_2>>; }
 ShadowFunction shadowFunction_sse4() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::sse4_2>>; }
+
+MathProbeFunction mathProbeFunction_sse4() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::sse4_2>>; }
 
 }  // namespace clouds
