@@ -4,6 +4,7 @@
 #include "clouds/error.h"
 #include "clouds/textures.h"
 #include "kernel/sampling.h"
+#include "render/texture_views.h"
 
 using namespace clouds;
 using namespace clouds::kernel;
@@ -94,7 +95,11 @@ TEST(Sampling, VolumeOrientationAndTrilinear) {
   auto chain = buildMipChain(v);
   VolumeView view;
   view.levelCount = int(chain.size());
-  for (int l = 0; l < view.levelCount; ++l) view.levels[l] = {chain[l].texels.data(), chain[l].width, 2 - l};
+  std::vector<std::vector<uint8_t>> rows(chain.size());
+  for (int l = 0; l < view.levelCount; ++l) {
+    fillVolumeRows(chain[l], rows[l]);
+    view.levels[l] = {rows[l].data(), chain[l].width, 2 - l};
+  }
   Vec3<float> centre{1.5f / 4, 2.5f / 4, 3.5f / 4};
   EXPECT_FLOAT_EQ(sample3D<L>(view, 0, centre), 1.f);
   EXPECT_FLOAT_EQ(sample3D<L>(view, 0, Vec3<float>{2.5f / 4, 2.5f / 4, 3.5f / 4}), 0.f);

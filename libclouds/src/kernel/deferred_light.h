@@ -42,12 +42,14 @@ struct DeferredLight {
   /// Record this step's hits (lanes of m).
   void record(typename L::M m, const Vec3<typename L::F>& pos, typename L::F d, typename L::F a,
               typename L::F h, typename L::F t) {
-    alignas(64) float px[W], py[W], pz[W], pd[W], pa[W], ph[W], pt[W], pm[W];
+    alignas(64) float px[W], py[W], pz[W], pd[W], pa[W], ph[W], pt[W];
     storeLanes(pos.x, px), storeLanes(pos.y, py), storeLanes(pos.z, pz);
     storeLanes(d, pd), storeLanes(a, pa), storeLanes(h, ph), storeLanes(t, pt);
-    storeLanes(select(m, typename L::F(1.f), typename L::F(0.f)), pm);
-    for (int j = 0; j < W; ++j)
-      if (pm[j] != 0.f) hits[j][count[j]++] = {px[j], py[j], pz[j], pd[j], pa[j], ph[j], pt[j]};
+    // only the set lanes, lowest first (a branch per lane would mispredict)
+    for (uint32_t bits = laneBits(m); bits != 0; bits &= bits - 1) {
+      const int j = __builtin_ctz(bits);
+      hits[j][count[j]++] = {px[j], py[j], pz[j], pd[j], pa[j], ph[j], pt[j]};
+    }
   }
 
   /// Run the cones of every recorded hit in dense batches and replay each lane's colour.

@@ -26,6 +26,8 @@ inline bool any(bool m) { return m; }
 inline bool all(bool m) { return m; }
 inline bool none(bool m) { return !m; }
 inline bool andNot(bool a, bool b) { return a && !b; }  ///< a & ~b
+/// The mask as bits, lane k in bit k.
+inline uint32_t laneBits(bool m) { return m ? 1u : 0u; }
 
 // ---- selection: masked assignment ---------------------------------------------------
 inline float select(bool m, float a, float b) { return m ? a : b; }
@@ -54,6 +56,12 @@ inline void gatherTexelU8(const uint8_t* texels, int32_t idx, float (&out)[C]) {
 inline void gatherPairU8(const uint8_t* texels, int32_t idx, int32_t idxB, bool /*wrapped*/, float& a, float& b) {
   a = float(texels[idx]);
   b = float(texels[idxB]);
+}
+
+/// Two adjacent texels: a = texels[idx], b = texels[idx + 1] (one 32-bit gather in SIMD builds).
+inline void gatherPairU8(const uint8_t* texels, int32_t idx, float& a, float& b) {
+  a = float(texels[idx]);
+  b = float(texels[idx + 1]);
 }
 
 // ---- moving lanes to and from memory ---------------------------------------------------

@@ -33,6 +33,15 @@ inline xsimd::batch_bool<float, A> andNot(const xsimd::batch_bool<float, A>& a, 
   return a & ~b;
 }
 
+/// The mask as bits, lane k in bit k (to visit only the set lanes of a scalar loop).
+template <class A>
+inline uint32_t laneBits(const xsimd::batch_bool<float, A>& m) {
+  using R = typename xsimd::batch_bool<float, A>::register_type;
+  if constexpr (std::is_same_v<R, __mmask16>) return uint32_t(R(m));
+  else if constexpr (sizeof(R) == 32) return uint32_t(_mm256_movemask_ps(R(m)));
+  else return uint32_t(_mm_movemask_ps(R(m)));
+}
+
 // ---- selection and float basics --------------------------------------------------------------
 template <class A>
 inline xsimd::batch<float, A> select(const xsimd::batch_bool<float, A>& m, const xsimd::batch<float, A>& a,
@@ -151,6 +160,14 @@ template <int C, class A>
 inline void gatherTexelU8(const uint8_t* texels, const xsimd::batch<int32_t, A>& idx, xsimd::batch<float, A> (&out)[C]) {
   auto w = gatherWordU8(texels, idx);
   for (int c = 0; c < C; ++c) out[c] = byteOf(w, c);
+}
+
+template <class A>
+inline void gatherPairU8(const uint8_t* texels, const xsimd::batch<int32_t, A>& idx, xsimd::batch<float, A>& a,
+                         xsimd::batch<float, A>& b) {
+  auto w = gatherWordU8(texels, idx);
+  a = byteOf(w, 0);
+  b = byteOf(w, 1);
 }
 
 template <class A>

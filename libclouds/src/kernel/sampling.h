@@ -84,7 +84,8 @@ inline void sample2D(const Texture2DView& t, typename L::F u, typename L::F v, t
   }
 }
 
-/// tex3Dlod(.r) of a cubic power-of-two volume with repeat wrap at normalised p, mip level `level`.
+/// tex3Dlod(.r) of a cubic power-of-two volume with repeat wrap at normalised p, mip level
+/// `level`: four fetches of an x-neighbour pair (the volume's rows carry the wrapped texel).
 template <class L>
 inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typename L::F>& p) {
   using F = typename L::F;
@@ -93,20 +94,18 @@ inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typen
   F x = p.x * float(n) - 0.5f, y = p.y * float(n) - 0.5f, z = p.z * float(n) - 0.5f;
   F x0 = floorL(x), y0 = floorL(y), z0 = floorL(z);
   F fx = x - x0, fy = y - y0, fz = z - z0;
-  auto ix0 = wrapIndex(x0, n, Wrap::Repeat), ix1 = wrapIndex(x0 + 1.f, n, Wrap::Repeat);
+  auto ix0 = wrapIndex(x0, n, Wrap::Repeat);
   auto iy0 = wrapIndex(y0, n, Wrap::Repeat), iy1 = wrapIndex(y0 + 1.f, n, Wrap::Repeat);
   auto iz0 = wrapIndex(z0, n, Wrap::Repeat), iz1 = wrapIndex(z0 + 1.f, n, Wrap::Repeat);
   const int32_t sh = lv.shift;
-  auto r00 = ((iz0 << sh) + iy0) << sh, r10 = ((iz0 << sh) + iy1) << sh;
-  auto r01 = ((iz1 << sh) + iy0) << sh, r11 = ((iz1 << sh) + iy1) << sh;
+  // byte offset of (x0, row) with rows of n + 1 bytes: row n + row + x0
+  auto at = [&](auto row) { return (row << sh) + row + ix0; };
   const uint8_t* tx = lv.texels;
-  // x neighbours are adjacent bytes except where the pair wraps (x0 = n-1)
-  auto wrapped = toFloat(ix1) != toFloat(ix0) + 1.f;
   F a00, b00, a10, b10, a01, b01, a11, b11;
-  gatherPairU8(tx, r00 + ix0, r00 + ix1, wrapped, a00, b00);
-  gatherPairU8(tx, r10 + ix0, r10 + ix1, wrapped, a10, b10);
-  gatherPairU8(tx, r01 + ix0, r01 + ix1, wrapped, a01, b01);
-  gatherPairU8(tx, r11 + ix0, r11 + ix1, wrapped, a11, b11);
+  gatherPairU8(tx, at((iz0 << sh) + iy0), a00, b00);
+  gatherPairU8(tx, at((iz0 << sh) + iy1), a10, b10);
+  gatherPairU8(tx, at((iz1 << sh) + iy0), a01, b01);
+  gatherPairU8(tx, at((iz1 << sh) + iy1), a11, b11);
   F c00 = lerp(a00, b00, fx), c10 = lerp(a10, b10, fx);
   F c01 = lerp(a01, b01, fx), c11 = lerp(a11, b11, fx);
   F c0 = lerp(c00, c10, fy), c1 = lerp(c01, c11, fy);

@@ -32,7 +32,11 @@ struct Texture2DView {
   Wrap wrap = Wrap::Repeat;
 };
 
-/// One level of a cubic single-channel 8-bit volume (same padding rule).
+/// One level of a cubic single-channel 8-bit volume T(x, y, z), n = size texels per axis, in
+/// rows of n + 1 bytes: row r = z n + y holds T(0..n-1, y, z) and then T(0, y, z) again, so
+/// that the x-neighbour pair of the trilinear footprint is two adjacent bytes for every x,
+/// the repeat wrap included (one 32-bit fetch, no wrap test). The buffer has 3 readable bytes
+/// past its end. Built by render/texture_views.cpp.
 struct VolumeLevelView {
   const uint8_t* texels = nullptr;
   int32_t size = 0;   ///< texels per axis

@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <functional>
+#include <string>
 
 #include "clouds/error.h"
 
@@ -12,56 +14,80 @@ namespace clouds {
 namespace {
 
 /// A copy of texels with 4 zero bytes after them (a 32-bit gather at the last texel stays in
-/// bounds). The copy is made later, by fillPadded(): only its size is set here.
+/// bounds). The copy is made later, by the function pushed to `fills`: only its capacity
+/// is set here.
 const uint8_t* padded(const std::vector<uint8_t>& texels, PaddedTextures& storage,
-                      std::vector<const std::vector<uint8_t>*>& sources) {
+                      std::vector<std::function<void()>>& fills) {
   storage.emplace_back();
-  storage.back().reserve(texels.size() + 4);
-  sources.push_back(&texels);
-  return storage.back().data();
+  std::vector<uint8_t>& copy = storage.back();
+  copy.reserve(texels.size() + 4);
+  fills.push_back([&copy, &texels] {
+    copy.assign(texels.size() + 4, uint8_t(0));
+    std::copy(texels.begin(), texels.end(), copy.begin());
+  });
+  return copy.data();
 }
 
 kernel::VolumeView volumeView(const std::vector<Volume8>& chain, const char* name, PaddedTextures& storage,
-                              std::vector<const std::vector<uint8_t>*>& sources) {
+                              std::vector<std::function<void()>>& fills) {
   if (chain.empty() || int(chain.size()) > kernel::VolumeView::kMaxLevels)
     throw Error(std::string("texture set: ") + name + " has no usable mip chain");
   kernel::VolumeView v;
   v.levelCount = int(chain.size());
   for (int l = 0; l < v.levelCount; ++l) {
+    const Volume8& level = chain[l];
+    const int n = level.width;
+    if (n < 1 || (n & (n - 1)) != 0 || level.height != n || level.depth != n || level.channels != 1)
+      throw Error(std::string("texture set: ") + name + " level " + std::to_string(l) +
+                  " is not a cubic power-of-two single-channel volume");
     int shift = 0;
-    while ((1 << shift) < chain[l].width) ++shift;
-    v.levels[l] = {padded(chain[l].texels, storage, sources), chain[l].width, shift};
+    while ((1 << shift) < n) ++shift;
+    storage.emplace_back();
+    std::vector<uint8_t>& rows = storage.back();
+    rows.reserve(volumeRowsSize(n));
+    fills.push_back([&rows, &level] { fillVolumeRows(level, rows); });
+    v.levels[l] = {rows.data(), n, shift};
   }
   return v;
 }
 
 kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels, const char* name,
-                             PaddedTextures& storage, std::vector<const std::vector<uint8_t>*>& sources) {
+                             PaddedTextures& storage, std::vector<std::function<void()>>& fills) {
   if (img.empty() || img.channels < channels)
     throw Error(std::string("texture set: ") + name + " is empty or lacks channels");
-  return {padded(img.texels, storage, sources), img.width, img.height, img.channels, wrap};
+  return {padded(img.texels, storage, fills), img.width, img.height, img.channels, wrap};
 }
 
 }  // namespace
 
+size_t volumeRowsSize(int n) { return size_t(n) * n * (size_t(n) + 1) + 4; }
+
+void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows) {
+  const int n = v.width;
+  rows.assign(volumeRowsSize(n), uint8_t(0));
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y) {
+      uint8_t* row = rows.data() + (size_t(z) * n + y) * (n + 1);
+      const uint8_t* src = &v.at(0, y, z);
+      std::copy(src, src + n, row);
+      row[n] = src[0];
+    }
+}
+
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage) {
   storage.clear();
   storage.reserve(2 * kernel::VolumeView::kMaxLevels + 4);  // the views point into it: no reallocation
-  std::vector<const std::vector<uint8_t>*> sources;
+  std::vector<std::function<void()>> fills;
   kernel::ShaderTextures s;
-  s.shape = volumeView(t.shape, "shape", storage, sources);
-  s.detail = volumeView(t.detail, "detail", storage, sources);
-  s.weather = view2D(t.weather, kernel::Wrap::Mirror, 3, "weather", storage, sources);
-  s.curl = view2D(t.curl, kernel::Wrap::Repeat, 3, "curl", storage, sources);
-  s.blueNoise = view2D(t.blueNoise, kernel::Wrap::Repeat, 1, "blue_noise", storage, sources);
-  s.alto = view2D(t.alto, kernel::Wrap::Repeat, 1, "alto", storage, sources);
+  s.shape = volumeView(t.shape, "shape", storage, fills);
+  s.detail = volumeView(t.detail, "detail", storage, fills);
+  s.weather = view2D(t.weather, kernel::Wrap::Mirror, 3, "weather", storage, fills);
+  s.curl = view2D(t.curl, kernel::Wrap::Repeat, 3, "curl", storage, fills);
+  s.blueNoise = view2D(t.blueNoise, kernel::Wrap::Repeat, 1, "blue_noise", storage, fills);
+  s.alto = view2D(t.alto, kernel::Wrap::Repeat, 1, "alto", storage, fills);
   // the copies in parallel (a few MiB: about a millisecond on one thread, which is 2-3% of
-  // a 16-thread plate); resize() within the reserved capacity keeps the views' pointers
-  tbb::parallel_for(size_t(0), sources.size(), [&](size_t k) {
-    std::vector<uint8_t>& copy = storage[k];
-    copy.resize(sources[k]->size() + 4, uint8_t(0));
-    std::copy(sources[k]->begin(), sources[k]->end(), copy.begin());
-  });
+  // a 16-thread plate); filling within the reserved capacity keeps the views' pointers
+  tbb::parallel_for(size_t(0), fills.size(), [&](size_t k) { fills[k](); });
   return s;
 }
 

@@ -7,11 +7,18 @@
 
 namespace clouds {
 
-/// Copies of the texel buffers with 4 bytes of padding (the SIMD kernels gather 32 bits at
-/// byte offsets); owned by the caller for the life of the views.
+/// The kernels' copies of the texel buffers: 2D textures with 4 bytes of padding (the SIMD
+/// kernels gather 32 bits at byte offsets), volumes in rows of n + 1 texels
+/// (kernel::VolumeLevelView); owned by the caller for the life of the views.
 using PaddedTextures = std::vector<std::vector<uint8_t>>;
 
-/// Kernel views of a texture set, pointing into `storage`.
+/// Bytes of an n^3 volume level in kernel::VolumeLevelView's rows (with the padding).
+size_t volumeRowsSize(int n);
+/// Cubic single-channel volume level v in kernel::VolumeLevelView's rows.
+void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows);
+
+/// Kernel views of a texture set, pointing into `storage`. Throws Error for a volume level
+/// that is not a cubic power-of-two single-channel volume.
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage);
 
 }  // namespace clouds
