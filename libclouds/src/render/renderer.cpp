@@ -53,8 +53,11 @@ struct CloudImage {
 };
 
 /// Bilinear upscale with clamp-to-edge (the GPU sampling the low-resolution target), rows
-/// in parallel (each output pixel is a pure function of the source).
-void upscaleBilinear(const Buffer& src, int sw, int sh, int ch, std::vector<float>& dst, int dw, int dh) {
+/// in parallel (each output pixel is a pure function of the source). The channel count is a
+/// template parameter so that the compiler vectorises a pixel's channels (the same float
+/// operations lane by lane: the same bits).
+template <int ch>
+void upscaleBilinear(const Buffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
   dst.resize(size_t(dw) * dh * ch);
   if (sw == dw && sh == dh) {  // same size: an exact copy (the float texel-centre maths need not round back)
     tbb::parallel_for(0, dh, [&](int y) {
@@ -206,8 +209,8 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     allocate.wait();
     timings.clouds = since(t);
     // (at ds = 1 both upscales are exact copies)
-    upscaleBilinear(img.rgba, img.width, img.height, 4, plate.rgba, scene.width, scene.height);
-    upscaleBilinear(img.volumeAlpha, img.width, img.height, 1, plate.volumeAlpha, scene.width, scene.height);
+    upscaleBilinear<4>(img.rgba, img.width, img.height, plate.rgba, scene.width, scene.height);
+    upscaleBilinear<1>(img.volumeAlpha, img.width, img.height, plate.volumeAlpha, scene.width, scene.height);
     upscaleNearest(img.cloudDistance, img.width, img.height, plate.cloudDistance, scene.width, scene.height);
     upscaleNearest(img.samples, img.width, img.height, plate.samples, scene.width, scene.height);
     timings.upscale = since(t);
