@@ -62,9 +62,13 @@ inline void sample2D(const Texture2DView& t, typename L::F u, typename L::F v, t
   F fx = x - x0, fy = y - y0;
   auto ix0 = wrapIndex(x0, t.width, t.wrap), ix1 = wrapIndex(x0 + 1.f, t.width, t.wrap);
   auto iy0 = wrapIndex(y0, t.height, t.wrap), iy1 = wrapIndex(y0 + 1.f, t.height, t.wrap);
-  auto r0 = iy0 * t.width, r1 = iy1 * t.width;
-  auto i00 = (r0 + ix0) * t.channels, i10 = (r0 + ix1) * t.channels;
-  auto i01 = (r1 + ix0) * t.channels, i11 = (r1 + ix1) * t.channels;
+  // texel offsets by shifts where the sizes allow (a vector multiply is slow): rows of a
+  // power-of-two width, 4-byte texels
+  auto row = [&](auto iy) { return t.rowShift >= 0 ? iy << t.rowShift : iy * t.width; };
+  auto at = [&](auto i) { return t.channels == 4 ? i << 2 : i * t.channels; };
+  auto r0 = row(iy0), r1 = row(iy1);
+  auto i00 = at(r0 + ix0), i10 = at(r0 + ix1);
+  auto i01 = at(r1 + ix0), i11 = at(r1 + ix1);
   if (C == 1 && t.channels == 1) {
     // a row's two texels from one fetch where they are adjacent
     auto wrapped = toFloat(ix1) != toFloat(ix0) + 1.f;

@@ -28,8 +28,10 @@ enum class Wrap : int32_t { Repeat, Mirror };
 /// has at least 3 readable bytes past its end (32-bit gathers of byte texels).
 struct Texture2DView {
   const uint8_t* texels = nullptr;
-  int32_t width = 0, height = 0, channels = 0;
+  int32_t width = 0, height = 0;
+  int32_t channels = 0;  ///< bytes per texel in this buffer (render/texture_views.cpp stores RGB as 4)
   Wrap wrap = Wrap::Repeat;
+  int32_t rowShift = -1;  ///< log2(width) where width is a power of two (the row offset is a shift), else -1
 };
 
 /// One level of a cubic single-channel 8-bit volume T(x, y, z), n = size texels per axis, in

@@ -53,9 +53,24 @@ kernel::VolumeView volumeView(const std::vector<Volume8>& chain, const char* nam
 
 kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels, const char* name,
                              PaddedTextures& storage, std::vector<std::function<void()>>& fills) {
-  if (img.empty() || img.channels < channels)
+  if (img.empty() || img.channels < channels || img.channels > 4)
     throw Error(std::string("texture set: ") + name + " is empty or lacks channels");
-  return {padded(img.texels, storage, fills), img.width, img.height, img.channels, wrap};
+  int shift = 0;
+  while ((1 << shift) < img.width) ++shift;
+  const int32_t rowShift = (1 << shift) == img.width ? shift : -1;
+  if (img.channels == 1) return {padded(img.texels, storage, fills), img.width, img.height, 1, wrap, rowShift};
+  // several channels: 4-byte texels, so that a texel's offset is a shift and no 32-bit
+  // gather of a texel straddles a cache line
+  storage.emplace_back();
+  std::vector<uint8_t>& copy = storage.back();
+  const size_t texels = size_t(img.width) * img.height;
+  copy.reserve(texels * 4 + 4);
+  fills.push_back([&copy, &img, texels] {
+    copy.assign(texels * 4 + 4, uint8_t(0));
+    for (size_t i = 0; i < texels; ++i)
+      for (int c = 0; c < img.channels; ++c) copy[i * 4 + c] = img.texels[i * img.channels + c];
+  });
+  return {copy.data(), img.width, img.height, 4, wrap, rowShift};
 }
 
 }  // namespace
