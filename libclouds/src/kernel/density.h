@@ -42,7 +42,7 @@ inline typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& 
   F x = ((p.x + u.coverageWindOffset.x) * u.weatherScale) * float(t.width) - 0.5f;
   F y = ((p.z + u.coverageWindOffset.y) * u.weatherScale) * float(t.height) - 0.5f;
   auto ix0 = wrapIndex(floorL(x), t.width, t.wrap), iy0 = wrapIndex(floorL(y), t.height, t.wrap);
-  F m = gatherU8(g.cells, (iy0 >> g.shift) * g.width + (ix0 >> g.shift));
+  F m = gatherU8(g.cells, ((iy0 >> g.shift) << g.rowShift) + (ix0 >> g.shift));
   return saturate(m / 255.f - u.coverage) <= F(0.1f);
 }
 

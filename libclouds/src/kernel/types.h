@@ -110,6 +110,7 @@ static_assert(sizeof(ShaderUniforms) % 4 == 0 && alignof(ShaderUniforms) == 4, "
 struct CoverageGridView {
   const uint8_t* cells = nullptr;  ///< null: no grid (padded like the textures)
   int32_t width = 0, height = 0, shift = 0;
+  int32_t rowShift = 0;  ///< rows are 2^rowShift >= width cells apart (the offset is a shift)
 };
 
 /// Work a whole plate can skip with output identical to not skipping, decided once per plate

@@ -12,7 +12,8 @@ kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vect
   g.shift = shift;
   g.width = (w.width + cell - 1) / cell;
   g.height = (w.height + cell - 1) / cell;
-  storage.assign(size_t(g.width) * g.height + 4, 0);
+  while ((1 << g.rowShift) < g.width) ++g.rowShift;
+  storage.assign((size_t(g.height) << g.rowShift) + 4, 0);
   for (int gy = 0; gy < g.height; ++gy)
     for (int gx = 0; gx < g.width; ++gx) {
       // the cell's texels and a 1-texel border; with mirror wrap the border beyond the
@@ -21,7 +22,7 @@ kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vect
       for (int y = std::max(0, gy * cell - 1); y <= std::min(w.height - 1, gy * cell + cell); ++y)
         for (int x = std::max(0, gx * cell - 1); x <= std::min(w.width - 1, gx * cell + cell); ++x)
           m = std::max(m, w.at(x, y, 0));
-      storage[size_t(gy) * g.width + gx] = m;
+      storage[(size_t(gy) << g.rowShift) + gx] = m;
     }
   g.cells = storage.data();
   return g;
