@@ -144,14 +144,14 @@ TEST(IsaParity, MathVocabularyOnSpecialValues) {
   const float special[] = {NAN, -NAN, 0.f, -0.f, INFINITY, -INFINITY, 1e-40f, -1e-40f, 1.17549435e-38f,
                            3.4e38f, -3.4e38f, 1e-30f, 0.25f, 0.5f, 0.7f, 1.f, 1.5f, 2.f, -1.f, -0.5f,
                            127.5f, 128.f, -252.5f, 254.f, 300.f, -104.f, 88.8f, 88.9f, 0.34f, 0.36f,
-                           1073741824.f, -1073741824.f, 5e9f};
+                           1073741824.f, -1073741824.f, 5e9f, 511.f, 512.f, 1023.5f, -1.5f, 499.f, 999.f};
   std::vector<float> x, y;
   for (float a : special)
     for (float b : special) x.push_back(a), y.push_back(b);
   while (x.size() % 16 != 0) x.push_back(0.5f), y.push_back(0.25f);
   const int n = int(x.size());
   auto run = [&](Isa isa) {
-    std::vector<float> out(size_t(n) * 17);
+    std::vector<float> out(size_t(n) * kMathProbeOps);
     selectMathProbeFunction(isa)(x.data(), y.data(), n, out.data());
     return out;
   };

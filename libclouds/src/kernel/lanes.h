@@ -41,6 +41,7 @@ inline bool isNaN(float x) { return x != x; }
 /// Float to int32 of an integer-valued float already clamped to a safe range.
 inline int32_t toInt(float x) { return int32_t(x); }
 inline float toFloat(int32_t i) { return float(i); }
+inline int32_t minI(int32_t a, int32_t b) { return a < b ? a : b; }
 
 // ---- gathers ----------------------------------------------------------------------------
 /// texels[idx] converted to float.

@@ -62,6 +62,10 @@ template <class A>
 inline xsimd::batch<int32_t, A> toInt(const xsimd::batch<float, A>& x) { return xsimd::to_int(x); }
 template <class A>
 inline xsimd::batch<float, A> toFloat(const xsimd::batch<int32_t, A>& i) { return xsimd::to_float(i); }
+template <class A>
+inline xsimd::batch<int32_t, A> minI(const xsimd::batch<int32_t, A>& a, const xsimd::batch<int32_t, A>& b) {
+  return xsimd::min(a, b);
+}
 
 // ---- min/max against a uniform -------------------------------------------------------------
 // x86 max(x, c) is x > c ? x : c and min(x, c) is x < c ? x : c, so a NaN lane (or equal

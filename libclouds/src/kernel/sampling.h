@@ -30,8 +30,9 @@ inline auto wrapIndex(F i, int32_t n, Wrap wrap) {
     const float lim = 1073741824.f;
     auto ii = toInt(clampL(i, -lim, lim));
     if (wrap == Wrap::Repeat) return ii & (n - 1);
-    F m = toFloat(ii & (2 * n - 1));  // period 2n, then reflect the upper half
-    return toInt(select(m < F(nf), m, F(2.f * nf - 1.f) - m));
+    // period 2n, then reflect the upper half: m < n exactly where m < 2n - 1 - m
+    auto m = ii & (2 * n - 1);
+    return minI(m, decltype(m)(2 * n - 1) - m);
   }
   F w;
   if (wrap == Wrap::Repeat) {

@@ -5,12 +5,10 @@
 #pragma once
 #include <cmath>
 
+#include "render/isa.h"
 #include "render/tile_kernel.h"
 
 CLOUDS_KERNEL_BEGIN
-
-/// The operations probed, in the order of their output blocks.
-inline constexpr int kMathProbeOps = 17;
 
 /// out[k n + i] = operation k of (x[i], y[i]); n must be a multiple of 16.
 ///
@@ -32,7 +30,10 @@ void mathProbeLanes(const float* x, const float* y, int n, float* out) {
                                   maxL(a, NAN),       gmax(a, b),           gmin(a, b),         exp2L(a),
                                   expL(a),            expm1L(a),            log2L(a),           powL(a, 0.1f),
                                   powL(a, 1.5f),      floorL(a),            smoothstep(a, b, F(0.25f)),
-                                  remap(a, b, 1.f, 0.f, 1.f), toFloat(wrapIndex(floorL(a), 128, Wrap::Repeat))};
+                                  remap(a, b, 1.f, 0.f, 1.f), toFloat(wrapIndex(floorL(a), 128, Wrap::Repeat)),
+                                  toFloat(wrapIndex(floorL(a), 512, Wrap::Mirror)),
+                                  toFloat(wrapIndex(floorL(a), 500, Wrap::Mirror)),
+                                  toFloat(wrapIndex(floorL(a), 500, Wrap::Repeat))};
     for (int k = 0; k < kMathProbeOps; ++k) {
       storeLanes(ops[k], r);
       for (int j = 0; j < W; ++j) out[size_t(k) * n + i + j] = r[j];
