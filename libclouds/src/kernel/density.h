@@ -33,7 +33,8 @@ inline Weather<typename L::F> sampleWeather(const ShaderUniforms& u, const Shade
 
 /// True on lanes where the coarse grid proves sampleWeather(p).coverage <= 0.1: the grid
 /// cell's max byte m bounds the bilinear value (each float op of the filter is monotone and
-/// exact at the texels), so saturate(m / 255 - Coverage) bounds W.r, with the same operations.
+/// exact at the texels), so saturate(m / 255 - Coverage) bounds W.r, with the same
+/// operations; render/plan.cpp evaluates that per cell, and the cell holds the verdict.
 template <class L>
 inline typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& tx, const CoverageGridView& g,
                                  const Vec3<typename L::F>& p) {
@@ -42,8 +43,7 @@ inline typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& 
   F x = ((p.x + u.coverageWindOffset.x) * u.weatherScale) * float(t.width) - 0.5f;
   F y = ((p.z + u.coverageWindOffset.y) * u.weatherScale) * float(t.height) - 0.5f;
   auto ix0 = wrapIndex(floorL(x), t.width, t.wrap), iy0 = wrapIndex(floorL(y), t.height, t.wrap);
-  F m = gatherU8(g.cells, ((iy0 >> g.shift) << g.rowShift) + (ix0 >> g.shift));
-  return saturate(m / 255.f - u.coverage) <= F(0.1f);
+  return gatherU8(g.cells, ((iy0 >> g.shift) << g.rowShift) + (ix0 >> g.shift)) > F(0.f);
 }
 
 

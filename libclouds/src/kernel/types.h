@@ -104,9 +104,10 @@ static_assert(std::is_trivially_copyable_v<ShaderUniforms> && std::is_standard_l
               "ShaderUniforms must stay a plain constant buffer");
 static_assert(sizeof(ShaderUniforms) % 4 == 0 && alignof(ShaderUniforms) == 4, "floats and ints only");
 
-/// A conservative coarse grid of the weather map's coverage: each cell holds the largest r
-/// byte of its 2^shift x 2^shift texels and their 1-texel border (the bilinear footprint),
-/// so a lookup bounds every bilinear sample whose first texel lies in the cell.
+/// A conservative coarse grid of the weather map's coverage: each cell holds 1 where the
+/// largest r byte m of its 2^shift x 2^shift texels and their 1-texel border (the bilinear
+/// footprint) gives saturate(m / 255 - Coverage) <= 0.1, else 0; m bounds every bilinear
+/// sample whose first texel lies in the cell, so a 1 proves the march step empty.
 struct CoverageGridView {
   const uint8_t* cells = nullptr;  ///< null: no grid (padded like the textures)
   int32_t width = 0, height = 0, shift = 0;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernel/gpu_math.h"
+
 namespace clouds {
 
 kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vector<uint8_t>& storage) {
@@ -30,8 +32,13 @@ kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vect
 
 kernel::MarchPlan makeMarchPlan(const kernel::ShaderUniforms& u, const TextureSet& t, std::vector<uint8_t>& gridStorage) {
   kernel::MarchPlan plan;
-  // Empty steps: a march step whose grid cell bounds the coverage at <= 0.1 needs no weather sample.
+  // Empty steps: a march step whose grid cell bounds the coverage at <= 0.1 needs no weather
+  // sample. The cells' verdict for this plate's Coverage is decided here, once per cell, with
+  // the kernel's own float operations (it was a division and four more vector operations
+  // on every march step).
   plan.coverageGrid = buildCoverageGrid(t.weather, 3, gridStorage);
+  for (size_t i = 0; i + 4 < gridStorage.size(); ++i)
+    gridStorage[i] = kernel::saturate(float(gridStorage[i]) / 255.f - u.coverage) <= 0.1f ? 1 : 0;
   // High layer: cov = saturate(bilinear(weather.r) - CoverageHigh) and the layer's alpha is
   // remap(a, 1 - cov, 1, 0, 1) * cov, which saturate() turns into 0 (or NaN -> 0) at cov = 0.
   // Bilinear filtering never exceeds the largest texel, so max(r)/255 <= CoverageHigh

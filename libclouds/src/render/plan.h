@@ -9,7 +9,8 @@
 namespace clouds {
 
 /// Decide the plate-wide skips of kernel::MarchPlan from the uniforms and textures; the
-/// coarse coverage grid lives in `gridStorage`, which must outlive the plan.
+/// coarse coverage grid (its cells 1 where the weather's coverage is surely <= 0.1 for
+/// these uniforms, else 0) lives in `gridStorage`, which must outlive the plan.
 kernel::MarchPlan makeMarchPlan(const kernel::ShaderUniforms& u, const TextureSet& textures,
                                 std::vector<uint8_t>& gridStorage);
 /// The coarse max-coverage grid of a weather map (r channel, mirror wrap), cells of 2^shift
