@@ -39,8 +39,10 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   double sum[W][6];
   // SIMD widths defer the light cones into dense batches (kernel/deferred_light.h); the
   // scalar reference keeps the inline loop. Both give the same bits (tests/render/isa_test).
+  // (default-initialised: clear() sets what is read, and value-initialising would zero its
+  // 40 KiB of hit records for every 16x16 tile)
   std::unique_ptr<DeferredLight<L>> deferred;
-  if constexpr (W > 1) deferred = std::make_unique<DeferredLight<L>>();
+  if constexpr (W > 1) deferred.reset(new DeferredLight<L>);
   float first[W];
 
   // Packets are PW x PH blocks of pixels (4x4 for 16 lanes): neighbours in both directions
