@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -66,6 +67,30 @@ TEST(GpuMath, ExpLog2PowAgreeWithLibmToAFewUlp) {
   EXPECT_EQ(powL(0.f, 0.1f), 0.f);
   EXPECT_TRUE(std::isnan(powL(-1.f, 0.1f)));
   EXPECT_TRUE(std::isnan(expL(kNaN)));
+}
+
+// The density's (1.2 - h)^0.1 uses powInRange, powL without its special cases: the same bits
+// on every float of its domain [0.2, 1.2], and on a wider range of exponents.
+TEST(GpuMath, PowInRangeIsPowLOnItsDomain) {
+  FlushDenormals ftz;  // as the kernels run
+  uint32_t lo, hi;
+  const float a = 0.2f, b = 1.2f;
+  std::memcpy(&lo, &a, 4);
+  std::memcpy(&hi, &b, 4);
+  size_t differ = 0;
+  for (uint32_t bits = lo; bits <= hi; ++bits) {
+    float x;
+    std::memcpy(&x, &bits, 4);
+    const float p = powL(x, 0.1f), q = powInRange(x, 0.1f);
+    differ += std::memcmp(&p, &q, 4) != 0;
+  }
+  EXPECT_EQ(differ, 0u);
+  for (float y : {0.5f, 1.5f, 2.f, 7.f})
+    for (float x : {1e-30f, 1e-3f, 0.5f, 1.f, 3.f, 1e6f, 1e12f}) {
+      if (std::fabs(y * std::log2(x)) >= 125.f) continue;  // outside its domain (exp2 underflows or overflows)
+      const float p = powL(x, y), q = powInRange(x, y);
+      EXPECT_EQ(std::memcmp(&p, &q, 4), 0) << x << "^" << y;
+    }
 }
 
 TEST(Lighting, HenyeyGreensteinUsesTheOriginalConstant) {

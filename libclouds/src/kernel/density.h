@@ -77,7 +77,8 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
   } else {
     const int level = mipLevel(tx.shape, lod);
     F shape = sample3D<L>(tx.shape, level, q * u.scale);
-    s = remap(shape * powL(1.2f - h, 0.1f), u.lowFreqMin, u.lowFreqMax, 0.f, 1.f);
+    // h = saturate(...) is in [0, 1] (never NaN), so 1.2 - h is in [0.2, 1.2]: powL's value
+    s = remap(shape * powInRange(1.2f - h, 0.1f), u.lowFreqMin, u.lowFreqMax, 0.f, 1.f);
   }
   s = s * cloudTypeGradient(u, W.type, h);
   // coverage: remap by height over coverage, then scale by coverage (GPU Pro 7)

@@ -226,6 +226,13 @@ inline xsimd::batch<float, A> pow2i(const xsimd::batch<float, A>& n) {
   return bits(a) * bits(b);
 }
 
+/// 2^n for integer-valued n in [-126, 127] (pow2i's value there).
+template <class A>
+inline xsimd::batch<float, A> pow2iNormal(const xsimd::batch<float, A>& n) {
+  using I = xsimd::batch<int32_t, A>;
+  return xsimd::bitwise_cast<xsimd::batch<float, A>>((xsimd::to_int(n) + I(127)) << 23);
+}
+
 /// x = m 2^e with m in [sqrt(1/2), sqrt(2)), for positive normal x.
 template <class A>
 inline void frexpL(const xsimd::batch<float, A>& x, xsimd::batch<float, A>& m, xsimd::batch<float, A>& e) {

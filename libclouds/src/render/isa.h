@@ -15,7 +15,7 @@ ShadowFunction shadowFunction_avx2();
 ShadowFunction shadowFunction_avx512();
 /// The float vocabulary of the kernels on given inputs (render/math_probe.h), for tests:
 /// out[k n + i] is operation k of (x[i], y[i]), k < kMathProbeOps.
-inline constexpr int kMathProbeOps = 20;
+inline constexpr int kMathProbeOps = 21;
 using MathProbeFunction = void (*)(const float* x, const float* y, int n, float* out);
 MathProbeFunction mathProbeFunction_scalar();
 MathProbeFunction mathProbeFunction_sse4();

@@ -33,7 +33,8 @@ void mathProbeLanes(const float* x, const float* y, int n, float* out) {
                                   remap(a, b, 1.f, 0.f, 1.f), toFloat(wrapIndex(floorL(a), 128, Wrap::Repeat)),
                                   toFloat(wrapIndex(floorL(a), 512, Wrap::Mirror)),
                                   toFloat(wrapIndex(floorL(a), 500, Wrap::Mirror)),
-                                  toFloat(wrapIndex(floorL(a), 500, Wrap::Repeat))};
+                                  toFloat(wrapIndex(floorL(a), 500, Wrap::Repeat)),
+                                  powInRange(clampL(absL(a), 0.2f, 1.2f), 0.1f)};
     for (int k = 0; k < kMathProbeOps; ++k) {
       storeLanes(ops[k], r);
       for (int j = 0; j < W; ++j) out[size_t(k) * n + i + j] = r[j];
