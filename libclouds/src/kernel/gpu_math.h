@@ -193,7 +193,7 @@ inline F powL(F x, float y) {
 
 /// powL(x, y) for a positive normal x with |y log2 x| < 126, where none of its special cases
 /// (zero, negative, NaN or infinite x; exp2's clamp and underflow) can arise: the same
-/// operations without them, so the same bits in a fifth fewer vector operations.
+/// operations without them (about twenty fewer vector operations), so the same bits.
 template <class F>
 inline F powInRange(F x, float y) {
   if (y == 1.5f) return x * sqrtL(x);
