@@ -2,7 +2,9 @@
 // through OpenImageIO. Loaded by libclouds on first use (src/io/oiio_plugin.h says why).
 #include <OpenImageIO/imageio.h>
 
-#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "clouds/error.h"
 #include "io/exr.h"
@@ -14,15 +16,6 @@ namespace clouds::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-// OpenImageIO lists the top row first.
-template <class T>
-void flipRows(Image2D<T>& img) {
-  const size_t row = size_t(img.width) * img.channels;
-  for (int y = 0; y < img.height / 2; ++y)
-    std::swap_ranges(img.texels.begin() + y * row, img.texels.begin() + (y + 1) * row,
-                     img.texels.begin() + (img.height - 1 - y) * row);
-}
 
 // Opens with the alpha left as stored: by default OpenImageIO premultiplies RGB by A on
 // reading a PNG, which would change the colour channels of the RGBA textures.
@@ -49,7 +42,7 @@ Image2D<T> readAs(OIIO::ImageInput& in, const fs::path& path, OIIO::TypeDesc typ
     fail("cannot read image", path, why.empty() ? "decoding failed" : why);
   }
   in.close();
-  flipRows(img);
+  flipRows(img);  // OpenImageIO lists the top row first
   return img;
 }
 

@@ -1,6 +1,6 @@
 // 2D image readers: TGA with our own decoder, EXR with OpenEXR, everything else through
 // the OpenImageIO plugin. All of them return row 0 = the bottom row of the picture (image.h).
-#include <algorithm>
+#include <utility>
 
 #include "clouds/error.h"
 #include "clouds/image_io.h"
@@ -15,21 +15,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The EXR planes list the top row first.
-template <class T>
-void flipRows(Image2D<T>& img) {
-  const size_t row = size_t(img.width) * img.channels;
-  for (int y = 0; y < img.height / 2; ++y)
-    std::swap_ranges(img.texels.begin() + y * row, img.texels.begin() + (y + 1) * row,
-                     img.texels.begin() + (img.height - 1 - y) * row);
-}
-
+// (the EXR planes list the top row first)
 ImageF readExrImage(const fs::path& path) {
   int w = 0, h = 0;
   ExrLayer main = readExrLayer(path, "", &w, &h);
   ImageF img(w, h, int(main.channels.size()));
   img.texels = std::move(main.pixels);
-  flipRows(img);
+  io::flipRows(img);
   return img;
 }
 

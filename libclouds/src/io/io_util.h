@@ -1,11 +1,14 @@
 // Shared helpers of the file readers and writers: error messages that name the file,
 // whole-file reads and format sniffing.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "clouds/image.h"
 
 namespace clouds::io {
 
@@ -27,6 +30,16 @@ FileFormat sniffFormat(const std::filesystem::path& path);
 
 /// Lower-case extension with its dot (".png"), "" if none.
 std::string lowerExtension(const std::filesystem::path& path);
+
+/// Reverses the row order of an interleaved image in place (readers whose files list the
+/// top row first: OpenImageIO, the EXR planes; image.h's row 0 is the bottom).
+template <class T>
+void flipRows(Image2D<T>& img) {
+  const size_t row = size_t(img.width) * img.channels;
+  for (int y = 0; y < img.height / 2; ++y)
+    std::swap_ranges(img.texels.begin() + y * row, img.texels.begin() + (y + 1) * row,
+                     img.texels.begin() + (img.height - 1 - y) * row);
+}
 
 /// Little-endian integers from a byte buffer (TGA and EXR are little-endian).
 inline uint16_t le16(const uint8_t* p) { return uint16_t(p[0] | (p[1] << 8)); }
