@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "kernel/gpu_math.h"
 
 namespace clouds {
@@ -16,7 +18,8 @@ kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vect
   g.height = (w.height + cell - 1) / cell;
   while ((1 << g.rowShift) < g.width) ++g.rowShift;
   storage.assign((size_t(g.height) << g.rowShift) + 4, 0);
-  for (int gy = 0; gy < g.height; ++gy)
+  // rows of cells in parallel: serial, this was a visible part of a 16-thread plate's setup
+  tbb::parallel_for(0, g.height, [&](int gy) {
     for (int gx = 0; gx < g.width; ++gx) {
       // the cell's texels and a 1-texel border; with mirror wrap the border beyond the
       // map's edge is the edge texel itself, which the clamp reproduces
@@ -26,6 +29,7 @@ kernel::CoverageGridView buildCoverageGrid(const Image8& w, int shift, std::vect
           m = std::max(m, w.at(x, y, 0));
       storage[(size_t(gy) << g.rowShift) + gx] = m;
     }
+  });
   g.cells = storage.data();
   return g;
 }
@@ -37,16 +41,16 @@ kernel::MarchPlan makeMarchPlan(const kernel::ShaderUniforms& u, const TextureSe
   // the kernel's own float operations (it was a division and four more vector operations
   // on every march step).
   plan.coverageGrid = buildCoverageGrid(t.weather, 3, gridStorage);
-  for (size_t i = 0; i + 4 < gridStorage.size(); ++i)
-    gridStorage[i] = kernel::saturate(float(gridStorage[i]) / 255.f - u.coverage) <= 0.1f ? 1 : 0;
   // High layer: cov = saturate(bilinear(weather.r) - CoverageHigh) and the layer's alpha is
   // remap(a, 1 - cov, 1, 0, 1) * cov, which saturate() turns into 0 (or NaN -> 0) at cov = 0.
   // Bilinear filtering never exceeds the largest texel, so max(r)/255 <= CoverageHigh
-  // (with a margin of a few ulp for the filter's rounding) means cov = 0 everywhere.
+  // (with a margin of a few ulp for the filter's rounding) means cov = 0 everywhere. Every
+  // texel lies in a grid cell, so the largest cell is the largest texel.
   uint8_t maxR = 0;
-  for (size_t i = 0; i < t.weather.texels.size(); i += size_t(t.weather.channels))
-    maxR = std::max(maxR, t.weather.texels[i]);
+  for (size_t i = 0; i + 4 < gridStorage.size(); ++i) maxR = std::max(maxR, gridStorage[i]);
   if (float(maxR) / 255.f * (1.f + 1e-5f) - u.coverageHigh <= 0.f) plan.highLayer = 0;
+  for (size_t i = 0; i + 4 < gridStorage.size(); ++i)
+    gridStorage[i] = kernel::saturate(float(gridStorage[i]) / 255.f - u.coverage) <= 0.1f ? 1 : 0;
   // Light march: direct = lightCone(...) * SunLightFactor with lightCone = energy * SunColor.
   // energy is finite when both HG lobes are (|g| < 1: the denominator is >= (1 - |g|)^2 > 0)
   // and beer, powder <= 1, so at SunLightFactor = 0 direct is exactly +0 (SunColor >= 0).

@@ -147,7 +147,9 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   // a terrain (and its Embree device) exists only when the scene has one; it is built in
   // the render's arena (below), so that --threads bounds its BVH build and shadow map too
   std::unique_ptr<TerrainPass> terrain;
-  TileJob job{&u, &tx, makeMarchPlan(u, textures, gridStorage), makeCameraFrame(scene.camera, scene.width, scene.height), img.width, img.height,
+  kernel::MarchPlan plan;
+  inArena([&] { plan = makeMarchPlan(u, textures, gridStorage); });
+  TileJob job{&u, &tx, plan, makeCameraFrame(scene.camera, scene.width, scene.height), img.width, img.height,
               c.temporal ? c.frames : 1, c.seed, c.jitter == Jitter::Off ? 0 : (c.jitter == Jitter::White ? 1 : 2),
               nullptr, nullptr,
               img.rgba.data.get(), img.volumeAlpha.data.get(), img.cloudDistance.data.get(), img.samples.data.get()};

@@ -67,8 +67,14 @@ kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels,
   copy.reserve(texels * 4 + 4);
   fills.push_back([&copy, &img, texels] {
     copy.assign(texels * 4 + 4, uint8_t(0));
-    for (size_t i = 0; i < texels; ++i)
-      for (int c = 0; c < img.channels; ++c) copy[i * 4 + c] = img.texels[i * img.channels + c];
+    const int ch = img.channels;
+    // rows in parallel: at 16 threads this copy was a visible part of the serial setup
+    tbb::parallel_for(0, img.height, [&](int y) {
+      const uint8_t* src = img.texels.data() + size_t(y) * img.width * ch;
+      uint8_t* dst = copy.data() + size_t(y) * img.width * 4;
+      for (int x = 0; x < img.width; ++x)
+        for (int c = 0; c < ch; ++c) dst[x * 4 + c] = src[x * ch + c];
+    });
   });
   return {copy.data(), img.width, img.height, 4, wrap, rowShift};
 }
@@ -80,13 +86,14 @@ size_t volumeRowsSize(int n) { return size_t(n) * n * (size_t(n) + 1) + 4; }
 void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows) {
   const int n = v.width;
   rows.assign(volumeRowsSize(n), uint8_t(0));
-  for (int z = 0; z < n; ++z)
+  tbb::parallel_for(0, n, [&](int z) {  // slices in parallel (see view2D)
     for (int y = 0; y < n; ++y) {
       uint8_t* row = rows.data() + (size_t(z) * n + y) * (n + 1);
       const uint8_t* src = &v.at(0, y, z);
       std::copy(src, src + n, row);
       row[n] = src[0];
     }
+  });
 }
 
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage) {
