@@ -135,6 +135,23 @@ struct Config {
     return std::make_tuple(int(mode), steps, downsample, int(jitter), frames, slow, rus, bigSteps, earlyTermination,
                            0.f);
   }
+  /// A point of `family` at these settings, the defaults for the rest.
+  static Config at(Integration m, const char* family, int steps, int downsample, Jitter jitter) {
+    Config c;
+    c.mode = m;
+    c.family = family;
+    c.steps = steps;
+    c.downsample = downsample;
+    c.jitter = jitter;
+    return c;
+  }
+  /// The exact render of mode m at `steps` (see isExact).
+  static Config exact(Integration m, int steps) {
+    Config c = at(m, "exact", steps, 1, Jitter::Off);
+    c.bigSteps = false;
+    c.earlyTermination = 1.f;
+    return c;
+  }
   bool operator<(const Config& o) const { return settings() < o.settings(); }
   bool shortcutsOff() const { return !bigSteps && earlyTermination == 1.f; }
   // an exact render: the references are these (ds1, jitter off, default light, no march shortcut)
@@ -181,12 +198,7 @@ std::vector<Config> makeConfigs(bool quick) {
     for (int s : steps)
       for (int ds : dss)
         for (auto [j, f] : jit) {
-          Config c;
-          c.mode = m;
-          c.family = "grid";
-          c.steps = s;
-          c.downsample = ds;
-          c.jitter = j;
+          Config c = Config::at(m, "grid", s, ds, j);
           c.frames = f;
           cs.push_back(c);
         }
@@ -194,13 +206,7 @@ std::vector<Config> makeConfigs(bool quick) {
   for (int s : {24, 48, 96})
     for (int ds : {2, 4})
       for (Jitter j : {Jitter::Off, Jitter::Blue}) {
-        Config c;
-        c.mode = Integration::Convergent;
-        c.family = "fine";
-        c.steps = s;
-        c.downsample = ds;
-        c.jitter = j;
-        cs.push_back(c);
+        cs.push_back(Config::at(Integration::Convergent, "fine", s, ds, j));
       }
   // light cone variants: at the default's ds2 + blue x1 and at the exact ds1 + off (no march
   // shortcut either, so that their own error in reference mode is the light's alone)
@@ -209,13 +215,7 @@ std::vector<Config> makeConfigs(bool quick) {
       for (auto [ds, j] : {std::pair{2, Jitter::Blue}, std::pair{1, Jitter::Off}})
         for (auto [slow, rus] : {std::pair{true, false}, std::pair{false, true}, std::pair{true, true}}) {
           if (quick && ds == 1 && s != 128) continue;
-          Config c;
-          c.mode = m;
-          c.family = "light";
-          c.steps = s;
-          c.downsample = ds;
-          c.jitter = j;
-          c.frames = 1;
+          Config c = Config::at(m, "light", s, ds, j);
           c.slow = slow;
           c.rus = rus;
           if (ds == 1) c.bigSteps = false, c.earlyTermination = 1.f;  // exact apart from the light
@@ -228,15 +228,7 @@ std::vector<Config> makeConfigs(bool quick) {
   for (Integration m : {Integration::Reference, Integration::Convergent})
     for (int s : exactSteps) {
       if (m == Integration::Reference && s > 256) continue;  // the original's range
-      Config c;
-      c.mode = m;
-      c.family = "exact";
-      c.steps = s;
-      c.downsample = 1;
-      c.jitter = Jitter::Off;
-      c.bigSteps = false;
-      c.earlyTermination = 1.f;
-      cs.push_back(c);
+      cs.push_back(Config::exact(m, s));
     }
   // the march shortcuts: big steps on/off x early termination 0.9 / 0.99 / 1, at reference
   // 128 steps ds1 off and ds2 blue x1 (the default) and at convergent 64 steps ds2 off
@@ -245,12 +237,7 @@ std::vector<Config> makeConfigs(bool quick) {
                              std::tuple{Integration::Convergent, 64, 2, Jitter::Off}})
     for (bool big : {true, false})
       for (float et : {0.9f, 0.99f, 1.f}) {
-        Config c;
-        c.mode = m;
-        c.family = "shortcut";
-        c.steps = s;
-        c.downsample = ds;
-        c.jitter = j;
+        Config c = Config::at(m, "shortcut", s, ds, j);
         c.bigSteps = big;
         c.earlyTermination = et;
         cs.push_back(c);
@@ -262,12 +249,7 @@ std::vector<Config> makeConfigs(bool quick) {
                                   std::tuple{Integration::Convergent, 64, 2, Jitter::Off, false},
                                   std::tuple{Integration::Convergent, 64, 4, Jitter::Off, false}})
     for (float lc : {0.f, 0.05f, 0.1f, 0.2f}) {
-      Config c;
-      c.mode = m;
-      c.family = "cutoff";
-      c.steps = s;
-      c.downsample = ds;
-      c.jitter = j;
+      Config c = Config::at(m, "cutoff", s, ds, j);
       c.bigSteps = big;
       c.lightCutoff = lc;
       cs.push_back(c);
@@ -417,12 +399,7 @@ int main(int argc, char** argv) {
   auto configs = makeConfigs(quick);
   for (const auto& pf : presets) {
     const CloudParams pc = loadScene(pf).clouds;
-    Config c;
-    c.mode = pc.integration;
-    c.family = "preset";
-    c.steps = pc.steps;
-    c.downsample = pc.downsample;
-    c.jitter = pc.jitter;
+    Config c = Config::at(pc.integration, "preset", pc.steps, pc.downsample, pc.jitter);
     c.frames = pc.temporal ? pc.frames : 1;
     c.slow = pc.slow_lighting;
     c.rus = pc.random_unit_sphere;
@@ -581,15 +558,7 @@ int main(int argc, char** argv) {
         if (k.first == int(Integration::Convergent)) ex[k.second] = p;
       auto exact = [&](int st) -> const CheckPlate& {
         if (!ex.count(st)) {
-          Config c;
-          c.mode = Integration::Convergent;
-          c.family = "exact";
-          c.steps = st;
-          c.downsample = 1;
-          c.jitter = Jitter::Off;
-          c.bigSteps = false;
-          c.earlyTermination = 1.f;
-          const Scene s = sceneOf(c);
+          const Scene s = sceneOf(Config::exact(Integration::Convergent, st));
           const auto a = std::chrono::steady_clock::now();
           Plate plate = renderPlate(s, *textures);
           exTime[st] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
