@@ -200,9 +200,11 @@ inline LayerSpan<L> layerSpan(const ShaderUniforms& u, const Vec3<typename L::F>
 }
 
 /// The whole fragment: ray set-up (§3), march (§4), high layer (§6) and combining (§7).
+/// `span` is layerSpan(u, in.rd, in.valid): the tile kernel computes it once per packet, for
+/// its depth rays and every frame (it does not depend on the jitter).
 template <class L>
 inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
-                               const MarchPlan& plan = {}, DeferredLight<L>* deferred = nullptr) {
+                               const LayerSpan<L>& span, const MarchPlan& plan, DeferredLight<L>* deferred) {
   using F = typename L::F;
   using M = typename L::M;
   const Vec3<F> ro = splat3<F>(u.cameraPos);
@@ -214,7 +216,6 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
   out.firstHit = F(100.f * u.farPlane);
   out.samples = F(0.f);
 
-  const LayerSpan<L> span = layerSpan<L>(u, rd, in.valid);
   Vec3<F> rs = span.rs;
   const Vec3<F>& re = span.re;
   const M live = span.live;
@@ -235,6 +236,13 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
   out.rgba = select(live, above ? over(high, vol) : over(vol, high), zero);
   out.volumeAlpha = select(live, vol.w, F(0.f));
   return out;
+}
+
+/// shadePixel with the span computed here.
+template <class L>
+inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
+                               const MarchPlan& plan = {}, DeferredLight<L>* deferred = nullptr) {
+  return shadePixel<L>(u, tx, in, layerSpan<L>(u, in.rd, in.valid), plan, deferred);
 }
 
 CLOUDS_KERNEL_END

@@ -68,11 +68,12 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       RayInput<L> in;
       in.rd = {loadLanes<L>(rdx), loadLanes<L>(rdy), loadLanes<L>(rdz)};
       in.valid = laneMask<L>(live);
+      const LayerSpan<L> span = layerSpan<L>(u, in.rd, in.valid);
       if (job.depth) {
         // the terrain (one packet), for the lanes whose result can depend on it
         alignas(64) float depth[W];
         alignas(64) float needed[W];
-        storeLanes(select(layerSpan<L>(u, in.rd, in.valid).live, F(1.f), F(0.f)), needed);
+        storeLanes(select(span.live, F(1.f), F(0.f)), needed);
         bool need[W];
         for (int j = 0; j < W; ++j) need[j] = needed[j] != 0.f;
         job.depth(job.depthContext, W, rdx, rdy, rdz, need, depth);
@@ -89,7 +90,7 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
         }
         in.jitter = loadLanes<L>(jit);
         if (deferred) deferred->clear();
-        RayOutput<L> out = shadePixel<L>(u, tx, in, job.plan, deferred.get());
+        RayOutput<L> out = shadePixel<L>(u, tx, in, span, job.plan, deferred.get());
         storeLanes(out.rgba.x, outR);
         storeLanes(out.rgba.y, outG);
         storeLanes(out.rgba.z, outB);
