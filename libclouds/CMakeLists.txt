@@ -48,7 +48,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libcloudsConfig.cmake
 
 # One translation unit per instruction set of the tile kernel (render/isa.cpp picks one
 # at run time). -ffp-contract=off above keeps FMA out, so every build rounds alike.
-set_source_files_properties(src/render/isa_sse4.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
-set_source_files_properties(src/render/isa_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-set_source_files_properties(src/render/isa_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")
+include(${PROJECT_SOURCE_DIR}/cmake/KernelFlags.cmake)
+clouds_kernel_flags(src)

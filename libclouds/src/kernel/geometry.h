@@ -51,17 +51,24 @@ inline ShellQuadratic shellQuadratic(const ShaderUniforms& u, const double p[3],
 
 /// Distance to the shell at altitude `alt` along rd from the camera, with sphere_hit's root
 /// choice (0 where it returns ro), from the robust quadratic above (one per ray and shell).
+/// Branch-free: every case is computed and the one that applies selected (a NaN or an
+/// infinity in a case not taken is never seen), so shellHit's loop over lanes vectorises.
 inline float shellDistance(const ShaderUniforms& u, float rdx, float rdy, float rdz, double alt) {
   const double p[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z}, d[3] = {rdx, rdy, rdz};
   const auto [a, bh, c] = shellQuadratic(u, p, d, alt);
   const double D = 4.0 * (bh * bh - a * c);  // the shader's discriminant b^2 - 4ac
-  if (D < 0.0) return 0.f;
-  if (std::fabs(D) - 0.00005 <= 0.0) return float(-bh / a);  // tangent point
+  // (only selections below: an operation under a condition would keep the loop scalar)
   const double s = std::sqrt(0.25 * D);
-  const double q = bh > 0.0 ? -(bh + s) : -(bh - s);
-  double t0 = std::min(q / a, c / q), t1 = std::max(q / a, c / q);
-  if (t0 < 0.0) t0 = t1;
-  return t0 < 0.0 ? 0.f : float(t0);
+  const double qPos = -(bh + s), qNeg = -(bh - s);
+  const double q = bh > 0.0 ? qPos : qNeg;
+  const double r0 = q / a, r1 = c / q;
+  const double t0 = r1 < r0 ? r1 : r0, t1 = r0 < r1 ? r1 : r0;  // std::min, std::max
+  const double tangent = -bh / a;                                // the tangent point
+  const bool isTangent = std::fabs(D) - 0.00005 <= 0.0;
+  double t = t0 < 0.0 ? t1 : t0;
+  t = t < 0.0 ? 0.0 : t;
+  t = isTangent ? tangent : t;
+  return float(D < 0.0 ? 0.0 : t);
 }
 
 /// sphere_hit(ro, rd, R + alt) for the planet's shells: the robust form (shellDistance) by
@@ -70,7 +77,6 @@ inline float shellDistance(const ShaderUniforms& u, float rdx, float rdy, float 
 template <class L>
 inline Vec3<typename L::F> shellHit(const ShaderUniforms& u, const Vec3<typename L::F>& ro,
                                     const Vec3<typename L::F>& rd, float radius, double alt) {
-  using F = typename L::F;
   if (u.gpuFloatIntersection) return sphereHit<L>(ro, rd, u.planetCenter, radius);
   constexpr int W = L::width;
   alignas(64) float x[W], y[W], z[W], t[W];

@@ -36,12 +36,15 @@ inline float whiteJitter(float u, float v, float tau) {
   return 2.f * (s - std::floor(s)) - 1.f;
 }
 
-/// Blue-noise jitter 2 BlueNoise(((u, v) + o) * (W, H) * texelSize) - 1.
-inline float blueJitter(const Texture2DView& bn, float u, float v, const FrameJitter& f, int w, int h) {
-  float x = ((u + f.ox) * float(w)) * (1.f / float(bn.width));
-  float y = ((v + f.oy) * float(h)) * (1.f / float(bn.height));
-  float r[1];
-  sample2D<ScalarLanes, 1>(bn, x, y, r);
+/// Blue-noise jitter 2 BlueNoise(((u, v) + o) * (W, H) * texelSize) - 1, over lanes.
+template <class L>
+inline typename L::F blueJitter(const Texture2DView& bn, typename L::F u, typename L::F v, const FrameJitter& f, int w,
+                                int h) {
+  using F = typename L::F;
+  F x = ((u + f.ox) * float(w)) * (1.f / float(bn.width));
+  F y = ((v + f.oy) * float(h)) * (1.f / float(bn.height));
+  F r[1];
+  sample2D<L, 1>(bn, x, y, r);
   return r[0] * 2.f - 1.f;
 }
 

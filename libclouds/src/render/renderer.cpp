@@ -11,6 +11,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
+#include <xsimd/xsimd.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -81,11 +82,24 @@ void upscaleBilinear(const Buffer& src, int sw, int sh, std::vector<float>& dst,
     float fy = (float(y) + 0.5f) / float(dh) * float(sh) - 0.5f;
     int iy = int(std::floor(fy));
     float ty = fy - float(iy);
-    const float* r0 = &src[size_t(std::clamp(iy, 0, sh - 1)) * sw * ch];
-    const float* r1 = &src[size_t(std::clamp(iy + 1, 0, sh - 1)) * sw * ch];
-    float* out = &dst[size_t(y) * dw * ch];
+    // (__restrict: the output row never overlaps the source, which lets the compiler keep
+    // a pixel's channels in one vector)
+    const float* __restrict r0 = &src[size_t(std::clamp(iy, 0, sh - 1)) * sw * ch];
+    const float* __restrict r1 = &src[size_t(std::clamp(iy + 1, 0, sh - 1)) * sw * ch];
+    const Tap* __restrict tap = taps.data();
+    float* __restrict out = &dst[size_t(y) * dw * ch];
     for (int x = 0; x < dw; ++x) {
-      const Tap& k = taps[size_t(x)];
+      const Tap& k = tap[x];
+      if constexpr (ch == 4) {
+        // an RGBA pixel is one SSE2 vector (every x86-64 CPU has it); lerp's operations
+        using V = xsimd::batch<float, xsimd::sse2>;
+        const V t(k.t);
+        const V a0 = V::load_unaligned(r0 + k.x0), a1 = V::load_unaligned(r0 + k.x1);
+        const V b0 = V::load_unaligned(r1 + k.x0), b1 = V::load_unaligned(r1 + k.x1);
+        const V a = a0 + (a1 - a0) * t, b = b0 + (b1 - b0) * t;
+        (a + (b - a) * V(ty)).store_unaligned(out + x * ch);
+        continue;
+      }
       for (int c = 0; c < ch; ++c) {
         float a = kernel::lerp(r0[k.x0 + c], r0[k.x1 + c], k.t), b = kernel::lerp(r1[k.x0 + c], r1[k.x1 + c], k.t);
         out[x * ch + c] = kernel::lerp(a, b, ty);

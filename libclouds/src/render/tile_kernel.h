@@ -34,7 +34,7 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   const ShaderUniforms& u = *job.uniforms;
   const ShaderTextures& tx = *job.textures;
   const float skyDepth = 100.f * u.farPlane;
-  alignas(64) float rdx[W], rdy[W], rdz[W], jit[W], uu[W], vv[W];
+  alignas(64) float rdx[W], rdy[W], rdz[W], jit[W], uu[W], vv[W], pxf[W], pyf[W];
   alignas(64) float outR[W], outG[W], outB[W], outA[W], outVA[W], outFirst[W], outSamples[W];
   double sum[W][6];
   // SIMD widths defer the light cones into dense batches (kernel/deferred_light.h); the
@@ -44,6 +44,8 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   std::unique_ptr<DeferredLight<L>> deferred;
   if constexpr (W > 1) deferred.reset(new DeferredLight<L>);
   float first[W];
+  // the frame mean; s / 1 is s, and skipping the division matters at 6 per pixel
+  auto mean = [&](double s) { return job.frames == 1 ? float(s) : float(s / job.frames); };
 
   // Packets are PW x PH blocks of pixels (4x4 for 16 lanes): neighbours in both directions
   // march alike, so fewer lanes idle while the slowest ray of the packet finishes.
@@ -52,19 +54,26 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   bool live[W];
   for (int ys = y0; ys < y1; ys += PH) {
     for (int xs = x0; xs < x1; xs += PW) {
+      // The per-packet set-up is a sixth of a SIMD plate's time when written lane by lane
+      // (a dozen double divisions per ray): this loop is plain SoA arithmetic, which the
+      // compiler vectorises at the build's width with the same IEEE operations.
       for (int j = 0; j < W; ++j) {
         const int x = xs + j % PW, y = ys + j / PW;
         live[j] = x < x1 && y < y1;
         // spare lanes repeat a pixel of the packet and are masked off
         px[j] = std::min(x, x1 - 1);
         py[j] = std::min(y, y1 - 1);
-        uu[j] = (float(px[j]) + 0.5f) / float(job.width);
-        vv[j] = 1.f - (float(py[j]) + 0.5f) / float(job.height);
         Vec3<float> d = cameraDirection(job.camera, (px[j] + 0.5) / job.width, 1.0 - (py[j] + 0.5) / job.height);
         rdx[j] = d.x, rdy[j] = d.y, rdz[j] = d.z;
-        for (double& s : sum[j]) s = 0;
+        pxf[j] = float(px[j]), pyf[j] = float(py[j]);
         first[j] = skyDepth;
       }
+      for (int j = 0; j < W; ++j)
+        for (double& s : sum[j]) s = 0;
+      // the jitter's normalised pixel centres
+      const F U = (loadLanes<L>(pxf) + 0.5f) / float(job.width);
+      const F V = 1.f - (loadLanes<L>(pyf) + 0.5f) / float(job.height);
+      if (job.jitter == 1) storeLanes(U, uu), storeLanes(V, vv);
       RayInput<L> in;
       in.rd = {loadLanes<L>(rdx), loadLanes<L>(rdy), loadLanes<L>(rdz)};
       in.valid = laneMask<L>(live);
@@ -83,12 +92,12 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       }
       for (int f = 0; f < job.frames; ++f) {
         const FrameJitter fj = frameJitter(job.seed, f);
-        for (int j = 0; j < W; ++j) {
-          jit[j] = job.jitter == 0   ? 0.f
-                   : job.jitter == 1 ? whiteJitter(uu[j], vv[j], fj.tau)
-                                     : blueJitter(tx.blueNoise, uu[j], vv[j], fj, job.width, job.height);
+        if (job.jitter == 1) {
+          for (int j = 0; j < W; ++j) jit[j] = whiteJitter(uu[j], vv[j], fj.tau);
+          in.jitter = loadLanes<L>(jit);
+        } else {
+          in.jitter = job.jitter == 2 ? blueJitter<L>(tx.blueNoise, U, V, fj, job.width, job.height) : F(0.f);
         }
-        in.jitter = loadLanes<L>(jit);
         if (deferred) deferred->clear();
         RayOutput<L> out = shadePixel<L>(u, tx, in, span, job.plan, deferred.get());
         storeLanes(out.rgba.x, outR);
@@ -107,9 +116,9 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       for (int j = 0; j < W; ++j) {
         if (!live[j]) continue;
         const size_t i = size_t(py[j]) * job.width + px[j];
-        for (int k = 0; k < 4; ++k) job.rgba[i * 4 + k] = float(sum[j][k] / job.frames);
-        job.volumeAlpha[i] = float(sum[j][4] / job.frames);
-        job.samples[i] = float(sum[j][5] / job.frames);
+        for (int k = 0; k < 4; ++k) job.rgba[i * 4 + k] = mean(sum[j][k]);
+        job.volumeAlpha[i] = mean(sum[j][4]);
+        job.samples[i] = mean(sum[j][5]);
         job.cloudDistance[i] = first[j];
       }
     }
