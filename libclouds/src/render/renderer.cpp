@@ -26,6 +26,7 @@
 
 #include "kernel/gpu_math.h"
 #include "kernel/uniforms.h"
+#include "render/huge_pages.h"
 #include "render/isa.h"
 #include "render/plan.h"
 #include "render/terrain_pass.h"
@@ -35,19 +36,12 @@ namespace clouds {
 
 namespace {
 
-/// An uninitialised float buffer: the tile kernel writes every element, and zero-filling
-/// (and first-touching) tens of MiB on one thread was a third of a 16-thread render.
-struct Buffer {
-  std::unique_ptr<float[]> data;
-  size_t size = 0;
-  explicit Buffer(size_t n) : data(new float[n]), size(n) {}
-  const float& operator[](size_t i) const { return data[i]; }
-};
-
-/// The cloud image at (floor(w/ds), floor(h/ds)) before upscaling.
+/// The cloud image at (floor(w/ds), floor(h/ds)) before upscaling, uninitialised: the tile
+/// kernel writes every element, and zero-filling (and first-touching) tens of MiB on one
+/// thread was a third of a 16-thread render.
 struct CloudImage {
   int width = 0, height = 0;
-  Buffer rgba, volumeAlpha, cloudDistance, samples;
+  HugeFloatBuffer rgba, volumeAlpha, cloudDistance, samples;
   CloudImage(int w, int h)
       : width(w), height(h), rgba(size_t(w) * h * 4), volumeAlpha(size_t(w) * h), cloudDistance(size_t(w) * h),
         samples(size_t(w) * h) {}
@@ -58,7 +52,7 @@ struct CloudImage {
 /// template parameter so that the compiler vectorises a pixel's channels (the same float
 /// operations lane by lane: the same bits).
 template <int ch>
-void upscaleBilinear(const Buffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
+void upscaleBilinear(const HugeFloatBuffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
   dst.resize(size_t(dw) * dh * ch);
   if (sw == dw && sh == dh) {  // same size: an exact copy (the float texel-centre maths need not round back)
     tbb::parallel_for(0, dh, [&](int y) {
@@ -109,7 +103,7 @@ void upscaleBilinear(const Buffer& src, int sw, int sh, std::vector<float>& dst,
 }
 
 /// Nearest upscale, for AOVs where interpolation means nothing (distances, counts).
-void upscaleNearest(const Buffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
+void upscaleNearest(const HugeFloatBuffer& src, int sw, int sh, std::vector<float>& dst, int dw, int dh) {
   dst.resize(size_t(dw) * dh);
   std::vector<int> column(static_cast<size_t>(dw));
   for (int x = 0; x < dw; ++x) column[size_t(x)] = std::min(sw - 1, int(int64_t(x) * sw / dw));
@@ -166,7 +160,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   TileJob job{&u, &tx, plan, makeCameraFrame(scene.camera, scene.width, scene.height), img.width, img.height,
               c.temporal ? c.frames : 1, c.seed, c.jitter == Jitter::Off ? 0 : (c.jitter == Jitter::White ? 1 : 2),
               nullptr, nullptr,
-              img.rgba.data.get(), img.volumeAlpha.data.get(), img.cloudDistance.data.get(), img.samples.data.get()};
+              img.rgba.data(), img.volumeAlpha.data(), img.cloudDistance.data(), img.samples.data()};
 
   const int tile = std::max(1, options.tileSize);
   const int tilesX = (img.width + tile - 1) / tile, tilesY = (img.height + tile - 1) / tile;
@@ -196,14 +190,14 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     }
     // the plate's (zero-filled) vectors are allocated by other tasks while the tiles render
     tbb::task_group allocate;
-    allocate.run([&] { plate.rgba.resize(full * 4); });
-    allocate.run([&] { plate.volumeAlpha.resize(full); });
-    allocate.run([&] { plate.cloudDistance.resize(full); });
-    allocate.run([&] { plate.samples.resize(full); });
+    allocate.run([&] { resizeOnHugePages(plate.rgba, full * 4); });
+    allocate.run([&] { resizeOnHugePages(plate.volumeAlpha, full); });
+    allocate.run([&] { resizeOnHugePages(plate.cloudDistance, full); });
+    allocate.run([&] { resizeOnHugePages(plate.samples, full); });
     if (terrain) {
-      allocate.run([&] { plate.beauty.resize(full * 4); });
-      allocate.run([&] { plate.depth.resize(full); });
-      allocate.run([&] { plate.cloudShadow.resize(full); });
+      allocate.run([&] { resizeOnHugePages(plate.beauty, full * 4); });
+      allocate.run([&] { resizeOnHugePages(plate.depth, full); });
+      allocate.run([&] { resizeOnHugePages(plate.cloudShadow, full); });
     }
     // Every worker takes the next tile of the costliest-first order until none is left, so
     // that the last tiles to finish are cheap ones and no core waits on a long horizon
