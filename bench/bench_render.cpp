@@ -291,6 +291,43 @@ void registerPlate(const std::string& name, Case c, Extra extra, int iterations,
       ->Iterations(iterations);
 }
 
+/// The SIMD/scalar ratio from interleaved pairs. This VM's speed drifts by up to 1.7x within
+/// minutes (the host's load), and BM_Plate's scalar and SIMD cases run seconds apart, so
+/// their means' ratio moved between 7.2x and 8.6x over identical binaries. Here each pair
+/// renders both plates back to back (the order alternating), so a pair sees one machine
+/// speed: the median of the pairs' ratios is the verdict, and the best-of-each ratio (noise
+/// only ever adds time) is printed beside it.
+struct RatioResult {
+  int pairs = 0;
+  double bestScalar = 0, bestSimd = 0, medianPairRatio = 0, minPairRatio = 0, maxPairRatio = 0;
+};
+RatioResult gRatio;
+
+void benchRatio(benchmark::State& state) {
+  const Case scalar{Isa::Scalar, 0, 2}, simd{Isa::Auto, 0, 2};
+  sceneOf(scalar);  // (bakes the textures on first use, untimed)
+  std::vector<double> ratios;
+  double bestScalar = 1e30, bestSimd = 1e30;
+  for (auto _ : state) {
+    const bool scalarFirst = ratios.size() % 2 == 0;
+    const double a = renderOnce(scalarFirst ? scalar : simd).seconds;
+    const double b = renderOnce(scalarFirst ? simd : scalar).seconds;
+    const double sc = scalarFirst ? a : b, si = scalarFirst ? b : a;
+    bestScalar = std::min(bestScalar, sc), bestSimd = std::min(bestSimd, si);
+    ratios.push_back(sc / si);
+  }
+  std::vector<double> sorted = ratios;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n = sorted.size();
+  gRatio = {int(n), bestScalar, bestSimd, n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+            sorted.front(), sorted.back()};
+  state.counters["median_pair_ratio"] = gRatio.medianPairRatio;
+  state.counters["best_ratio"] = bestScalar / bestSimd;
+  state.counters["best_scalar_s"] = bestScalar;
+  state.counters["best_simd_s"] = bestSimd;
+  state.SetLabel(std::string("scalar vs ") + clouds::isaName(clouds::resolveIsa(Isa::Auto)) + ", pairs interleaved");
+}
+
 /// CLOUDS_BENCH_THREADS="1,2,4,8,16": the thread counts of the scaling curve (empty if unset).
 std::vector<int> envThreadCounts() {
   std::vector<int> out;
@@ -311,6 +348,10 @@ void registerAll() {
   registerPlate("BM_Plate/isa:scalar/ds:2", {Isa::Scalar, 0, 2}, Extra::None, 2, &gScalarDs2);
   registerPlate("BM_Plate/isa:auto/ds:2", {Isa::Auto, 0, 2}, Extra::SpeedupVsScalar, 5);
   registerPlate("BM_Plate/isa:auto/ds:1", {Isa::Auto, 0, 1}, Extra::None, 3);
+  benchmark::RegisterBenchmark("BM_SimdRatio/interleaved/ds:2", benchRatio)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(5);
   // The 960x540 cloud image alone (a 960x540 plate at downsample 1: the same rays as the
   // 1080p ds 2 plate, no upscale): the difference is the plate's serial upscale and buffers.
   registerPlate("BM_CloudImage/isa:scalar/960x540", {Isa::Scalar, 0, 1, 960, 540}, Extra::None, 1, &gScalarCloudImage);
@@ -336,7 +377,7 @@ const Result* find(const std::string& name) {
 }
 
 void printReport(std::FILE* out) {
-  if (gResults.empty()) return;
+  if (gResults.empty() && gRatio.pairs == 0) return;
   const Fixture& fx = fixture();
   const double mhz = cpuMHz(), limit = loadPortLimit();
   std::fprintf(out, "\n== textures: baked in %.2f s; process peak RSS after the bake %.1f MiB (ru_maxrss)\n",
@@ -417,9 +458,20 @@ void printReport(std::FILE* out) {
   const Result* scalar = find("BM_Plate/isa:scalar/ds:2");
   const Result* ds2 = find("BM_Plate/isa:auto/ds:2");
   const Result* ds1 = find("BM_Plate/isa:auto/ds:1");
-  if (scalar && ds2)
-    std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s)\n", kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
+  if (gRatio.pairs > 0) {
+    std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s): median of %d interleaved pairs (range %.2f-%.2f);\n"
+                "                              best of each %.3f s / %.3f s = %.2fx\n",
+                kTargetSimdSpeedup, gRatio.medianPairRatio, verdict(gRatio.medianPairRatio >= kTargetSimdSpeedup),
+                gRatio.pairs, gRatio.minPairRatio, gRatio.maxPairRatio, gRatio.bestScalar, gRatio.bestSimd,
+                gRatio.bestScalar / gRatio.bestSimd);
+    if (scalar && ds2)
+      std::fprintf(out, "                              (the BM_Plate cases' means, seconds apart: %.2fx)\n",
+                  scalar->seconds / ds2->seconds);
+  } else if (scalar && ds2) {
+    std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s) (BM_Plate means; run BM_SimdRatio for the verdict)\n",
+                kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
                 verdict(scalar->seconds / ds2->seconds >= kTargetSimdSpeedup));
+  }
   if (ds2)
     std::fprintf(out, "   1080p ds2 plate <= %.1f s:  %.3f s (%s)\n", kTargetDs2Seconds, ds2->seconds,
                 verdict(ds2->seconds <= kTargetDs2Seconds));
@@ -431,6 +483,7 @@ void printReport(std::FILE* out) {
     std::fprintf(out, "   terrain tracing < %.0f%% of the plate: %.1f%% (%s)\n", 100 * kTargetTraceShare, 100 * share,
                 verdict(share < kTargetTraceShare));
   }
+  if (gResults.empty()) return;
   const Result* worst = &gResults.front();
   for (const Result& r : gResults)
     if (r.peakMiB > worst->peakMiB) worst = &r;

@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
     if (!previewPath.empty()) preview = clouds::compositePreview(scene, plate);
     const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
     const clouds::RenderTimings timings = plate.timings;
+    const std::string kernel = plate.kernel;
     clouds::writePlateExr(outPath, scene, std::move(plate));
     if (!previewPath.empty()) {
       try {
@@ -133,7 +134,7 @@ int main(int argc, char** argv) {
                 scene.clouds.temporal ? scene.clouds.frames : 1,
                 (scene.clouds.temporal ? scene.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs,
                 cloudPixels / renderSeconds * 1e-6, densitySamples * 1e-6,
-                clouds::isaName(clouds::resolveIsa(opt.isa)), outPath.c_str());
+                kernel.c_str(), outPath.c_str());
     if (scene.terrain)
       std::printf("cloudrender: terrain %.3f s of it: build %.3f s, cloud-shadow map %.3f s, full-resolution pass "
                   "%.3f s; ray queries %.3f CPU s for %.2f M rays (clouds %.3f s, upscale %.3f s)\n",

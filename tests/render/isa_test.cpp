@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "clouds/renderer.h"
 #include "render/isa.h"
@@ -162,5 +166,53 @@ TEST(IsaParity, MathVocabularyOnSpecialValues) {
     const size_t d = firstDifference(ref, got);
     EXPECT_EQ(d, ref.size()) << isaName(isa) << ": operation " << d / n << " of (" << x[d % n] << ", " << y[d % n]
                              << "): " << ref[d] << " vs " << got[d];
+  }
+}
+
+// The compile-time variant with the original's switches fixed (kernel/switches.h) gives the
+// general kernel's bits, on every ISA, and runs exactly where the switches allow it.
+TEST(SwitchVariants, OriginalSwitchesGiveTheGeneralKernelsBits) {
+  Scene s = seedScene();
+  s.clouds.frames = 2;  // blue jitter, two frames
+  auto t = loadTextures(s);
+  for (Isa isa : {Isa::Scalar, Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
+    if (!isaSupported(isa)) continue;
+    RenderOptions o;
+    o.isa = isa;
+    o.tileSize = 11;
+    Plate fixed = renderPlate(s, *t, o);
+    o.fixedSwitches = false;
+    Plate general = renderPlate(s, *t, o);
+    EXPECT_EQ(fixed.kernel, std::string(isaName(isa)) + ", original switches");
+    EXPECT_EQ(general.kernel, std::string(isaName(isa)) + ", general");
+    EXPECT_EQ(firstDifference(general.rgba, fixed.rgba), general.rgba.size()) << isaName(isa);
+    EXPECT_EQ(firstDifference(general.samples, fixed.samples), general.samples.size()) << isaName(isa);
+    EXPECT_EQ(firstDifference(general.cloudDistance, fixed.cloudDistance), general.cloudDistance.size()) << isaName(isa);
+  }
+}
+
+TEST(SwitchVariants, AnyOtherSwitchRunsTheGeneralKernel) {
+  const Scene base = test::seedAssetScene(16, 9, 8);
+  auto t = loadTextures(base);
+  auto kernelOf = [&](const Scene& s) { return renderPlate(s, *t, {}).kernel; };
+  ASSERT_NE(kernelOf(base).find("original switches"), std::string::npos);
+  std::vector<std::pair<const char*, std::function<void(CloudParams&)>>> flips = {
+      {"allow_in_clouds", [](CloudParams& c) { c.allow_in_clouds = false; }},
+      {"random_unit_sphere", [](CloudParams& c) { c.random_unit_sphere = true; }},
+      {"slow_lighting", [](CloudParams& c) { c.slow_lighting = true; }},
+      {"debug_no_low_freq", [](CloudParams& c) { c.debug_no_low_freq = true; }},
+      {"debug_no_high_freq", [](CloudParams& c) { c.debug_no_high_freq = true; }},
+      {"debug_no_curl", [](CloudParams& c) { c.debug_no_curl = true; }},
+      {"sphere_intersection", [](CloudParams& c) { c.sphere_intersection = SphereIntersection::GpuFloat; }},
+      {"integration", [](CloudParams& c) { c.integration = Integration::Convergent; }},
+      {"big_steps", [](CloudParams& c) { c.big_steps = false; }},
+      {"light_cutoff", [](CloudParams& c) { c.light_cutoff = 0.05f; }},
+      {"jitter white", [](CloudParams& c) { c.jitter = Jitter::White; }},
+      {"jitter off", [](CloudParams& c) { c.jitter = Jitter::Off; }},
+  };
+  for (const auto& [what, flip] : flips) {
+    Scene s = base;
+    flip(s.clouds);
+    EXPECT_NE(kernelOf(s).find(", general"), std::string::npos) << what;
   }
 }

@@ -28,6 +28,10 @@ struct RenderOptions {
   int threads = 0;        ///< 0: all cores (the result does not depend on it)
   int tileSize = 16;      ///< cloud-image pixels per tile side (the result does not depend on it)
   ProgressFn progress;    ///< fraction of the cloud image done
+  /// Run the tile kernel compiled with the original shader's switches fixed (hashed cone
+  /// vectors, slow lighting, debug paths, ... compiled out) when the scene's switches are
+  /// those; false: always the general kernel. The result does not depend on it.
+  bool fixedSwitches = true;
 };
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).
@@ -59,6 +63,7 @@ struct Plate {
   std::vector<float> cloudShadow;    ///< sun transmittance through the clouds at the ground hit (1 elsewhere)
   double renderSeconds = 0;
   double densitySamples = 0;         ///< total density evaluations of the render
+  std::string kernel;                ///< the tile kernel that ran, e.g. "avx512, original switches"
   RenderTimings timings;
 };
 

@@ -53,6 +53,7 @@ struct DeferredLight {
   }
 
   /// Run the cones of every recorded hit in dense batches and replay each lane's colour.
+  template <class S = DynamicSwitches>
   void resolve(const ShaderUniforms& u, const ShaderTextures& tx, typename L::F cosAngle, const MarchPlan& plan) {
     using F = typename L::F;
     alignas(64) float cos[W];
@@ -60,7 +61,7 @@ struct DeferredLight {
     // the (lane, hit) pairs in order, and their direct light; with light_cutoff, pairs
     // behind nearly opaque cloud march no cone (they reuse the lane's last, in the replay)
     const float cutoff = u.lightCutoff;
-    auto marched = [&](const Hit& hh) { return !(cutoff > 0.f && hh.t < cutoff); };
+    auto marched = [&](const Hit& hh) { return !(S::lightCutoff(u) && hh.t < cutoff); };
     int total = 0, cones = 0;
     for (int j = 0; j < W; ++j) {
       total += count[j];
@@ -91,7 +92,7 @@ struct DeferredLight {
         }
         F count0(0.f);
         auto m = loadLanes<L>(bm) > F(0.f);
-        Vec3<F> e = lightCone<L>(u, tx, Vec3<F>{loadLanes<L>(bx), loadLanes<L>(by), loadLanes<L>(bz)},
+        Vec3<F> e = lightCone<L, S>(u, tx, Vec3<F>{loadLanes<L>(bx), loadLanes<L>(by), loadLanes<L>(bz)},
                                  loadLanes<L>(bc), loadLanes<L>(bd), 0.f, m, count0) *
                     u.sunLightFactor;
         storeLanes(e.x, ox), storeLanes(e.y, oy), storeLanes(e.z, oz), storeLanes(count0, oc);

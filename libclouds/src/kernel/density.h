@@ -5,6 +5,7 @@
 #pragma once
 #include "kernel/config.h"
 #include "kernel/sampling.h"
+#include "kernel/switches.h"
 #include "kernel/uniforms.h"
 
 CLOUDS_KERNEL_BEGIN
@@ -62,7 +63,7 @@ inline F cloudTypeGradient(const ShaderUniforms& u, F type, F h) {
 }
 
 /// density(p, h, W, lod, detail) for the active lanes `m` (inactive lanes compute junk).
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures& tx,
                                   const Vec3<typename L::F>& p, typename L::F h,
                                   const Weather<typename L::F>& W, float lod, bool detail,
@@ -72,7 +73,7 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
   Vec3<F> q = p + u.windOffset;
   q = q + (u.windDirection * h) * 700.f;
   F s;
-  if (u.debugNoLowFreq) {
+  if (S::debugNoLowFreq(u)) {
     s = F(remap(0.7f, u.lowFreqMin, u.lowFreqMax, 0.f, 1.f));
   } else {
     const int level = mipLevel(tx.shape, lod);
@@ -84,12 +85,12 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
   // coverage: remap by height over coverage, then scale by coverage (GPU Pro 7)
   s = saturate(remap(s, saturate(h / W.coverage), 1.f, 0.f, 1.f)) * W.coverage;
 
-  if (u.debugNoHighFreq) {
+  if (S::debugNoHighFreq(u)) {
     s = remap(s, 0.2f, 1.f, 0.f, 1.f);
   } else if (detail) {
     auto erode = m & (s > F(0.f));
     if (any(erode)) {
-      if (!u.debugNoCurl) {
+      if (!S::debugNoCurl(u)) {
         F c[3];
         sample2D<L, 3>(tx.curl, p.x * u.curlDistortScale, p.z * u.curlDistortScale, c);
         // (c.r, c.b, c.g) * h * CurlDistortAmount, in the shader's order of operations

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "kernel/gpu_math.h"
+#include "kernel/switches.h"
 
 CLOUDS_KERNEL_BEGIN
 
@@ -74,10 +75,10 @@ inline float shellDistance(const ShaderUniforms& u, float rdx, float rdy, float 
 /// sphere_hit(ro, rd, R + alt) for the planet's shells: the robust form (shellDistance) by
 /// default, or the shader's plain float quadratic with clouds.sphere_intersection "gpu-float"
 /// for bit-parity with a GPU port that uses it. `radius` is the float R + alt of the shader.
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline Vec3<typename L::F> shellHit(const ShaderUniforms& u, const Vec3<typename L::F>& ro,
                                     const Vec3<typename L::F>& rd, float radius, double alt) {
-  if (u.gpuFloatIntersection) return sphereHit<L>(ro, rd, u.planetCenter, radius);
+  if (S::gpuFloatIntersection(u)) return sphereHit<L>(ro, rd, u.planetCenter, radius);
   constexpr int W = L::width;
   alignas(64) float x[W], y[W], z[W], t[W];
   storeLanes(rd.x, x), storeLanes(rd.y, y), storeLanes(rd.z, z);

@@ -35,16 +35,16 @@ inline F henyeyGreensteinStable(F c, float g) {
 }
 
 /// max of the two lobes, in the mode's form.
-template <class F>
+template <class S = DynamicSwitches, class F>
 inline F phaseMax(const ShaderUniforms& u, F c) {
-  if (u.convergent) return gmax(henyeyGreensteinStable(c, u.gForward), henyeyGreensteinStable(c, u.gBackward));
+  if (S::convergent(u)) return gmax(henyeyGreensteinStable(c, u.gForward), henyeyGreensteinStable(c, u.gBackward));
   return gmax(henyeyGreenstein(c, u.gForward), henyeyGreenstein(c, u.gBackward));
 }
 
-template <class F>
+template <class S = DynamicSwitches, class F>
 inline F lightEnergy(const ShaderUniforms& u, F x, F c, F d) {
   F bp = 2.f * beer(u, x) * powder(d, c);
-  F hg = phaseMax(u, c) * 0.07f + 0.8f;
+  F hg = phaseMax<S>(u, c) * 0.07f + 0.8f;
   return bp * hg;
 }
 
@@ -69,7 +69,7 @@ inline F rain(const Weather<F>& W) { return W.precip + 1.f; }
 
 /// lightCone(p, L, c, d, lod): sun energy reaching p, times SunColor. `count` gathers
 /// the density evaluations of the active lanes m.
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextures& tx,
                                      Vec3<typename L::F> p, typename L::F cosAngle,
                                      typename L::F d, float lod, typename L::M m,
@@ -81,18 +81,18 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
   F acc(0.f);
   for (int k = 0; k < 5; ++k) {
     p = p + Ls * u.lightStepLength;
-    Vec3<F> dir = u.randomUnitSphere ? hashUnitVector(p) : splat3<F>(K[k]);
+    Vec3<F> dir = S::randomUnitSphere(u) ? hashUnitVector(p) : splat3<F>(K[k]);
     Vec3<F> o = ((dir * u.lightStepLength) * u.lightConeRadius) * float(k + 1);
     Vec3<F> x = p + o;
     F h = heightFraction<L>(u, x);
     Weather<F> W = sampleWeather<L>(u, tx, x);
-    acc = acc + cloudDensity<L>(u, tx, x, h, W, lod + float(k) * 0.5f, true, m) * rain(W);
+    acc = acc + cloudDensity<L, S>(u, tx, x, h, W, lod + float(k) * 0.5f, true, m) * rain(W);
   }
-  if (u.slowLighting) {
+  if (S::slowLighting(u)) {
     p = p + Ls * (24.f * u.lightStepLength);
     Weather<F> W = sampleWeather<L>(u, tx, p);
     F h = heightFraction<L>(u, p);
-    acc = acc + cloudDensity<L>(u, tx, p, h, W, lod, true, m) * 2.f;
+    acc = acc + cloudDensity<L, S>(u, tx, p, h, W, lod, true, m) * 2.f;
     count = count + select(m, F(6.f), F(0.f));
     for (int j = 0; j < 23; ++j) {
       p = p + Ls * (4.25f * u.lightStepLength);
@@ -100,7 +100,7 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
       auto live = m & (W.coverage > F(0.05f));
       if (any(live)) {
         h = heightFraction<L>(u, p);
-        acc = acc + select(live, cloudDensity<L>(u, tx, p, h, W, lod, true, live), F(0.f));
+        acc = acc + select(live, cloudDensity<L, S>(u, tx, p, h, W, lod, true, live), F(0.f));
         count = count + select(live, F(1.f), F(0.f));
       }
     }
@@ -108,10 +108,10 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
     p = p + Ls * (32.f * u.lightStepLength);
     Weather<F> W = sampleWeather<L>(u, tx, p);
     F h = heightFraction<L>(u, p);
-    acc = acc + (cloudDensity<L>(u, tx, p, h, W, lod + 2.f, false, m) * rain(W)) * 3.f;
+    acc = acc + (cloudDensity<L, S>(u, tx, p, h, W, lod + 2.f, false, m) * rain(W)) * 3.f;
     count = count + select(m, F(6.f), F(0.f));
   }
-  F e = lightEnergy(u, acc, cosAngle, d);
+  F e = lightEnergy<S>(u, acc, cosAngle, d);
   return Vec3<F>{e * u.sunColor.x, e * u.sunColor.y, e * u.sunColor.z};
 }
 

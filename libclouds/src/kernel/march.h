@@ -31,7 +31,7 @@ struct RayOutput {
 /// raymarch(): §4. `rs` start, `v` step vector, `steps` float step count per lane. Two
 /// libclouds switches (uniforms, default the original's): `bigSteps` 0 keeps stepLength at 1
 /// (no growth, so no back-up either), and the stop at res.a >= 0.99 uses `earlyTermination`.
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTextures& tx,
                                     Vec3<typename L::F> pos, const Vec3<typename L::F>& v,
                                     typename L::F steps, typename L::F depth, typename L::F cosAngle,
@@ -44,7 +44,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
   Vec4<F> res{F(0.f), F(0.f), F(0.f), F(0.f)};
   // BIG_STEP is 3 in the original; without big steps it is 1, so every stepLength below is 1,
   // the back-up never fires and the empty-step paths (grid and weather) advance by 1 per step
-  const F one(1.f), big(u.bigSteps ? 3.f : 1.f);
+  const F one(1.f), big(S::bigSteps(u) ? 3.f : 1.f);
   F zeroCount(0.f), stepLength = big, i(0.f);
   const F stepLen = length(v);  // metres per small step (convergent mode)
   const F alphaStop(u.earlyTermination);
@@ -55,7 +55,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
     // loop condition and the two early exits
     M stop = (!(i < steps)) | (distance(ro, pos) >= depth) | (res.w >= alphaStop);
     F h = heightFraction<L>(u, pos);
-    if (u.allowInClouds) stop = stop | (pos.y < F(u.zeroPoint.y)) | (h < F(0.f)) | (h > F(1.f));
+    if (S::allowInClouds(u)) stop = stop | (pos.y < F(u.zeroPoint.y)) | (h < F(0.f)) | (h > F(1.f));
     active = andNot(active, stop);
     if (none(active)) break;
 
@@ -74,7 +74,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
     M full = andNot(active, empty);
     if (none(full)) continue;
 
-    F d = saturate(cloudDensity<L>(u, tx, pos, h, W, 0.f, true, full));
+    F d = saturate(cloudDensity<L, S>(u, tx, pos, h, W, 0.f, true, full));
     samples = samples + select(full, one, F(0.f));
     M hit = full & (d > F(0.f));
     if (any(hit)) {
@@ -86,7 +86,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
         i = select(back, i - delta, i);
         pos = select(back, pos - v * delta, pos);
         Weather<F> W2 = sampleWeather<L>(u, tx, pos);
-        F d2 = saturate(cloudDensity<L>(u, tx, pos, h, W2, 0.f, true, back));  // h not recomputed (quirk)
+        F d2 = saturate(cloudDensity<L, S>(u, tx, pos, h, W2, 0.f, true, back));  // h not recomputed (quirk)
         samples = samples + select(back, one, F(0.f));
         d = select(back, d2, d);
       }
@@ -97,18 +97,18 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
       // in-step scattering integral (S - S exp(-sigma dt)) / sigma with S = sigma L is then
       // L times that opacity, so both modes share the particle ((direct + ambient) a, a).
       F a = d;
-      if (u.convergent) a = -expm1L(-(d * u.sigmaPerDensity) * stepLen);
+      if (S::convergent(u)) a = -expm1L(-(d * u.sigmaPerDensity) * stepLen);
       if (deferred) {
         // alpha now (it alone decides termination); colour in resolve(), same operations
         res.w = select(hit, t * a + res.w, res.w);
         deferred->record(hit, pos, d, a, h, t);
-        if (deferred->full()) deferred->resolve(u, tx, cosAngle, plan);
+        if (deferred->full()) deferred->template resolve<S>(u, tx, cosAngle, plan);
       } else {
         Vec3<F> direct{F(0.f), F(0.f), F(0.f)};  // lightCone(...) * 0 is exactly +0 when skipped (plan)
         if (plan.lightMarch) {
           // with light_cutoff, hits behind nearly opaque cloud take the ray's last cone instead
-          const M lit = u.lightCutoff > 0.f ? hit & !(t < F(u.lightCutoff)) : hit;
-          if (any(lit)) direct = lightCone<L>(u, tx, pos, cosAngle, d, 0.f, lit, samples) * u.sunLightFactor;
+          const M lit = S::lightCutoff(u) ? hit & !(t < F(u.lightCutoff)) : hit;
+          if (any(lit)) direct = lightCone<L, S>(u, tx, pos, cosAngle, d, 0.f, lit, samples) * u.sunLightFactor;
           direct = select(lit, direct, lastDirect);
           lastDirect = select(hit, direct, lastDirect);
         }
@@ -126,7 +126,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
     i = select(full, i + stepLength, i);
   }
   if (deferred) {
-    deferred->resolve(u, tx, cosAngle, plan);
+    deferred->template resolve<S>(u, tx, cosAngle, plan);
     constexpr int W = L::width;
     alignas(64) float r[W], g[W], b[W];
     for (int j = 0; j < W; ++j) r[j] = deferred->rgb[j][0], g[j] = deferred->rgb[j][1], b[j] = deferred->rgb[j][2];
@@ -137,13 +137,13 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
 }
 
 /// altoClouds(): the high 2D layer, §6.
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline Vec4<typename L::F> highClouds(const ShaderUniforms& u, const ShaderTextures& tx,
                                       const Vec3<typename L::F>& ro, const Vec3<typename L::F>& rd,
                                       typename L::F depth, typename L::F cosAngle, typename L::M m) {
   using F = typename L::F;
   Vec4<F> zero{F(0.f), F(0.f), F(0.f), F(0.f)};
-  Vec3<F> p = shellHit<L>(u, ro, rd, u.sphereSize + u.cloudHeightMax + 3000.f, double(u.cloudHeightMax) + 3000.0);
+  Vec3<F> p = shellHit<L, S>(u, ro, rd, u.sphereSize + u.cloudHeightMax + 3000.f, double(u.cloudHeightMax) + 3000.0);
   F dist = distance(ro, p);
   auto live = m & (dist < depth) & (p.y > F(u.zeroPoint.y)) & (dist > F(0.f));
   if (none(live)) return zero;
@@ -154,7 +154,7 @@ inline Vec4<typename L::F> highClouds(const ShaderUniforms& u, const ShaderTextu
   F alto = a[0] * 2.f;
   F cov = saturate(w[0] - u.coverageHigh);
   alto = remap(alto, 1.f - cov, 1.f, 0.f, 1.f) * cov;
-  F hg = phaseMax(u, cosAngle);
+  F hg = phaseMax<S>(u, cosAngle);
   F sl = u.sunLightFactor * 0.2f;
   auto channel = [&](float sun, float top) {
     F direct = (hg * sun) * sl;
@@ -178,19 +178,19 @@ struct LayerSpan {
 /// the camera is one point. From below, lanes whose ray meets the layer's base below the
 /// horizon are dropped from `valid`: their whole result is 0, whatever the scene depth
 /// (the tile kernel traces no depth ray for them).
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline LayerSpan<L> layerSpan(const ShaderUniforms& u, const Vec3<typename L::F>& rd, typename L::M valid) {
   using F = typename L::F;
   const Vec3<F> ro = splat3<F>(u.cameraPos);
   const float rIn = u.sphereSize + u.cloudHeightMin, rOut = u.sphereSize + u.cloudHeightMax;
   const float camDist = distance(u.cameraPos, u.planetCenter);
   LayerSpan<L> s{ro, ro, valid, false};
-  if (!u.allowInClouds || camDist < rIn) {
-    s.rs = shellHit<L>(u, ro, rd, rIn, u.cloudHeightMin);
+  if (!S::allowInClouds(u) || camDist < rIn) {
+    s.rs = shellHit<L, S>(u, ro, rd, rIn, u.cloudHeightMin);
     s.live = andNot(valid, s.rs.y < F(u.zeroPoint.y));  // below the horizon: the whole result is 0
-    s.re = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
+    s.re = shellHit<L, S>(u, ro, rd, rOut, u.cloudHeightMax);
   } else if (camDist > rOut) {
-    s.rs = shellHit<L>(u, ro, rd, rOut, u.cloudHeightMax);
+    s.rs = shellHit<L, S>(u, ro, rd, rOut, u.cloudHeightMax);
     s.re = s.rs + rd * u.farPlane;
     s.above = true;
   } else {
@@ -202,7 +202,7 @@ inline LayerSpan<L> layerSpan(const ShaderUniforms& u, const Vec3<typename L::F>
 /// The whole fragment: ray set-up (§3), march (§4), high layer (§6) and combining (§7).
 /// `span` is layerSpan(u, in.rd, in.valid): the tile kernel computes it once per packet, for
 /// its depth rays and every frame (it does not depend on the jitter).
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
                                const LayerSpan<L>& span, const MarchPlan& plan, DeferredLight<L>* deferred) {
   using F = typename L::F;
@@ -226,9 +226,9 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
   rs = rs + ((rd * stepSize) * in.jitter) * (3.f * 0.75f);
   F cosAngle = dot(rd, splat3<F>(u.sunDir));
 
-  Vec4<F> high = plan.highLayer ? highClouds<L>(u, tx, ro, rd, in.depth, cosAngle, live) : zero;
+  Vec4<F> high = plan.highLayer ? highClouds<L, S>(u, tx, ro, rd, in.depth, cosAngle, live) : zero;
   Vec4<F> vol =
-      raymarch<L>(u, tx, rs, rd * stepSize, steps, in.depth, cosAngle, live, out.firstHit, out.samples, plan, deferred);
+      raymarch<L, S>(u, tx, rs, rd * stepSize, steps, in.depth, cosAngle, live, out.firstHit, out.samples, plan, deferred);
   auto over = [](const Vec4<F>& top, const Vec4<F>& bottom) {
     F t = 1.f - top.w;
     return Vec4<F>{bottom.x * t + top.x, bottom.y * t + top.y, bottom.z * t + top.z, bottom.w * t + top.w};
@@ -239,10 +239,10 @@ inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx
 }
 
 /// shadePixel with the span computed here.
-template <class L>
+template <class L, class S = DynamicSwitches>
 inline RayOutput<L> shadePixel(const ShaderUniforms& u, const ShaderTextures& tx, const RayInput<L>& in,
                                const MarchPlan& plan = {}, DeferredLight<L>* deferred = nullptr) {
-  return shadePixel<L>(u, tx, in, layerSpan<L>(u, in.rd, in.valid), plan, deferred);
+  return shadePixel<L, S>(u, tx, in, layerSpan<L, S>(u, in.rd, in.valid), plan, deferred);
 }
 
 CLOUDS_KERNEL_END

@@ -1,14 +1,20 @@
 // The one place that picks the instruction set of the tile and cloud-shadow kernels (STYLE.md 5).
 #pragma once
 #include "clouds/renderer.h"
+#include "kernel/types.h"
 #include "render/tile_job.h"
 
 namespace clouds {
 
-TileFunction tileFunction_scalar();
-TileFunction tileFunction_sse4();
-TileFunction tileFunction_avx2();
-TileFunction tileFunction_avx512();
+/// The tile kernel of one ISA in both switch variants (kernel/switches.h).
+struct TileKernels {
+  TileFunction general;   ///< DynamicSwitches: any plate
+  TileFunction original;  ///< OriginalSwitches: plates whose switches are the original shader's
+};
+TileKernels tileKernels_scalar();
+TileKernels tileKernels_sse4();
+TileKernels tileKernels_avx2();
+TileKernels tileKernels_avx512();
 ShadowFunction shadowFunction_scalar();
 ShadowFunction shadowFunction_sse4();
 ShadowFunction shadowFunction_avx2();
@@ -22,9 +28,11 @@ MathProbeFunction mathProbeFunction_sse4();
 MathProbeFunction mathProbeFunction_avx2();
 MathProbeFunction mathProbeFunction_avx512();
 
-/// The kernel for an ISA; Isa::Auto is the widest this CPU runs. Throws clouds::Error
+/// The tile kernels of an ISA; Isa::Auto is the widest this CPU runs. Throws clouds::Error
 /// when the CPU lacks the ISA asked for.
-TileFunction selectTileFunction(Isa isa);
+TileKernels selectTileKernels(Isa isa);
+/// Whether a plate may run TileKernels::original: its switches are all the original's.
+bool originalSwitches(const kernel::ShaderUniforms& u, int jitter);
 /// The cloud-shadow kernel of an ISA, chosen the same way.
 ShadowFunction selectShadowFunction(Isa isa);
 /// The math probe of an ISA, chosen the same way.

@@ -9,7 +9,10 @@
 
 namespace clouds {
 
-TileFunction tileFunction_avx2() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx2>>; }
+TileKernels tileKernels_avx2() {
+  return {&kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx2>, kernel::DynamicSwitches>,
+          &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx2>, kernel::OriginalSwitches>};
+}
 ShadowFunction shadowFunction_avx2() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::avx2>>; }
 
 MathProbeFunction mathProbeFunction_avx2() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::avx2>>; }

@@ -9,7 +9,10 @@
 
 namespace clouds {
 
-TileFunction tileFunction_avx512() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx512bw>>; }
+TileKernels tileKernels_avx512() {
+  return {&kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx512bw>, kernel::DynamicSwitches>,
+          &kernel::renderTileLanes<kernel::SimdLanes<xsimd::avx512bw>, kernel::OriginalSwitches>};
+}
 ShadowFunction shadowFunction_avx512() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::avx512bw>>; }
 
 MathProbeFunction mathProbeFunction_avx512() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::avx512bw>>; }

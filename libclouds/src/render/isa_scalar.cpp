@@ -9,7 +9,10 @@
 
 namespace clouds {
 
-TileFunction tileFunction_scalar() { return &kernel::renderTileLanes<kernel::ScalarLanes>; }
+TileKernels tileKernels_scalar() {
+  return {&kernel::renderTileLanes<kernel::ScalarLanes, kernel::DynamicSwitches>,
+          &kernel::renderTileLanes<kernel::ScalarLanes, kernel::OriginalSwitches>};
+}
 ShadowFunction shadowFunction_scalar() { return &kernel::cloudShadowLanes<kernel::ScalarLanes>; }
 
 MathProbeFunction mathProbeFunction_scalar() { return &kernel::mathProbeLanes<kernel::ScalarLanes>; }

@@ -9,7 +9,10 @@
 
 namespace clouds {
 
-TileFunction tileFunction_sse4() { return &kernel::renderTileLanes<kernel::SimdLanes<xsimd::sse4_2>>; }
+TileKernels tileKernels_sse4() {
+  return {&kernel::renderTileLanes<kernel::SimdLanes<xsimd::sse4_2>, kernel::DynamicSwitches>,
+          &kernel::renderTileLanes<kernel::SimdLanes<xsimd::sse4_2>, kernel::OriginalSwitches>};
+}
 ShadowFunction shadowFunction_sse4() { return &kernel::cloudShadowLanes<kernel::SimdLanes<xsimd::sse4_2>>; }
 
 MathProbeFunction mathProbeFunction_sse4() { return &kernel::mathProbeLanes<kernel::SimdLanes<xsimd::sse4_2>>; }

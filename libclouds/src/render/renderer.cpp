@@ -136,7 +136,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   validateScene(scene);
   const auto t0 = std::chrono::steady_clock::now();
   const kernel::ShaderUniforms u = kernel::computeUniforms(scene);
-  const TileFunction renderTile = selectTileFunction(options.isa);
+  const TileKernels kernels = selectTileKernels(options.isa);
   // every parallel part of the render runs in this arena: --threads bounds them all
   std::optional<tbb::task_arena> arena;
   if (options.threads > 0) arena.emplace(options.threads);
@@ -162,6 +162,10 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
               nullptr, nullptr,
               img.rgba.data(), img.volumeAlpha.data(), img.cloudDistance.data(), img.samples.data()};
 
+  // the compile-time variant where the plate's switches allow it (kernel/switches.h)
+  const bool fixed = options.fixedSwitches && originalSwitches(u, job.jitter);
+  const TileFunction renderTile = fixed ? kernels.original : kernels.general;
+
   const int tile = std::max(1, options.tileSize);
   const int tilesX = (img.width + tile - 1) / tile, tilesY = (img.height + tile - 1) / tile;
   const int tiles = tilesX * tilesY;
@@ -170,6 +174,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   Plate plate;
   plate.width = scene.width;
   plate.height = scene.height;
+  plate.kernel = std::string(isaName(resolveIsa(options.isa))) + (fixed ? ", original switches" : ", general");
   const size_t full = size_t(scene.width) * scene.height;
   RenderTimings& timings = plate.timings;
   auto since = [](std::chrono::steady_clock::time_point& t) {

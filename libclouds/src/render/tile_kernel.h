@@ -26,7 +26,8 @@ class FlushDenormals {
   unsigned saved_;
 };
 
-template <class L>
+/// The tile kernel of switch set S (kernel/switches.h).
+template <class L, class S>
 void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   using F = typename L::F;
   constexpr int W = L::width;
@@ -34,6 +35,7 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   const ShaderUniforms& u = *job.uniforms;
   const ShaderTextures& tx = *job.textures;
   const float skyDepth = 100.f * u.farPlane;
+  const int jitter = S::jitter(job.jitter);
   alignas(64) float rdx[W], rdy[W], rdz[W], jit[W], uu[W], vv[W], pxf[W], pyf[W];
   alignas(64) float outR[W], outG[W], outB[W], outA[W], outVA[W], outFirst[W], outSamples[W];
   double sum[W][6];
@@ -73,11 +75,11 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       // the jitter's normalised pixel centres
       const F U = (loadLanes<L>(pxf) + 0.5f) / float(job.width);
       const F V = 1.f - (loadLanes<L>(pyf) + 0.5f) / float(job.height);
-      if (job.jitter == 1) storeLanes(U, uu), storeLanes(V, vv);
+      if (jitter == 1) storeLanes(U, uu), storeLanes(V, vv);
       RayInput<L> in;
       in.rd = {loadLanes<L>(rdx), loadLanes<L>(rdy), loadLanes<L>(rdz)};
       in.valid = laneMask<L>(live);
-      const LayerSpan<L> span = layerSpan<L>(u, in.rd, in.valid);
+      const LayerSpan<L> span = layerSpan<L, S>(u, in.rd, in.valid);
       if (job.depth) {
         // the terrain (one packet), for the lanes whose result can depend on it
         alignas(64) float depth[W];
@@ -92,14 +94,14 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       }
       for (int f = 0; f < job.frames; ++f) {
         const FrameJitter fj = frameJitter(job.seed, f);
-        if (job.jitter == 1) {
+        if (jitter == 1) {
           for (int j = 0; j < W; ++j) jit[j] = whiteJitter(uu[j], vv[j], fj.tau);
           in.jitter = loadLanes<L>(jit);
         } else {
-          in.jitter = job.jitter == 2 ? blueJitter<L>(tx.blueNoise, U, V, fj, job.width, job.height) : F(0.f);
+          in.jitter = jitter == 2 ? blueJitter<L>(tx.blueNoise, U, V, fj, job.width, job.height) : F(0.f);
         }
         if (deferred) deferred->clear();
-        RayOutput<L> out = shadePixel<L>(u, tx, in, span, job.plan, deferred.get());
+        RayOutput<L> out = shadePixel<L, S>(u, tx, in, span, job.plan, deferred.get());
         storeLanes(out.rgba.x, outR);
         storeLanes(out.rgba.y, outG);
         storeLanes(out.rgba.z, outB);
