@@ -91,7 +91,7 @@ void upscaleBilinear(const HugeFloatBuffer& src, int sw, int sh, std::vector<flo
         const V a0 = V::load_unaligned(r0 + k.x0), a1 = V::load_unaligned(r0 + k.x1);
         const V b0 = V::load_unaligned(r1 + k.x0), b1 = V::load_unaligned(r1 + k.x1);
         const V a = a0 + (a1 - a0) * t, b = b0 + (b1 - b0) * t;
-        (a + (b - a) * V(ty)).store_unaligned(out + x * ch);
+        _mm_stream_ps(out + x * ch, (a + (b - a) * V(ty)));
         continue;
       }
       for (int c = 0; c < ch; ++c) {
@@ -99,6 +99,7 @@ void upscaleBilinear(const HugeFloatBuffer& src, int sw, int sh, std::vector<flo
         out[x * ch + c] = kernel::lerp(a, b, ty);
       }
     }
+    if constexpr (ch == 4) _mm_sfence();  // the streaming stores reach memory before the row is read
   });
 }
 
