@@ -497,6 +497,12 @@ void printReport(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Large blocks always mapped, as in a fresh process: glibc raises its mmap threshold
+  // after the first large free, and the cases after it then got their plates from the
+  // heap, whose ~55 MiB it kept through malloc_trim, so a case's peak depended on the
+  // cases before it (the terrain plate read 198-203 MiB here against 176 MiB in a fresh
+  // cloudrender).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   // the report goes to stdout beside the console table, to stderr when stdout carries JSON or CSV
   std::FILE* reportOut = stdout;
   for (int i = 1; i < argc; ++i)

@@ -149,7 +149,10 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   kernel::ShaderTextures tx;
   inArena([&] { tx = makeShaderTextures(textures, padded); });
   const int ds = scene.clouds.downsample;
-  CloudImage img(std::max(1, scene.width / ds), std::max(1, scene.height / ds));
+  // (released once upscaled, below)
+  auto image = std::make_unique<CloudImage>(std::max(1, scene.width / ds), std::max(1, scene.height / ds));
+  CloudImage& img = *image;
+  double densityTotal = 0;
   const size_t n = size_t(img.width) * img.height;
   const CloudParams& c = scene.clouds;
   std::vector<uint8_t> gridStorage;
@@ -230,6 +233,17 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     upscaleNearest(img.cloudDistance, img.width, img.height, plate.cloudDistance, scene.width, scene.height);
     upscaleNearest(img.samples, img.width, img.height, plate.samples, scene.width, scene.height);
     timings.upscale = since(t);
+    // (a deterministic reduction: the same partition and order for any thread count)
+    densityTotal = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<size_t>(0, n, 16384), 0.0,
+        [&](const tbb::blocked_range<size_t>& r, double acc) {
+          for (size_t i = r.begin(); i != r.end(); ++i) acc += img.samples[i];
+          return acc;
+        },
+        std::plus<double>());
+    // the cloud image is done with: its 14.5 MiB (1080p, ds 2) are not held through the
+    // terrain's full-resolution pass
+    image.reset();
     if (terrain) {
       terrain->compose(scene, plate);
       timings.terrainCompose = since(t);
@@ -239,18 +253,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     }
   };
   inArena(work);
-  // (a deterministic reduction: the same partition and order for any thread count)
-  double total = 0;
-  inArena([&] {
-    total = tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<size_t>(0, n, 16384), 0.0,
-        [&](const tbb::blocked_range<size_t>& r, double acc) {
-          for (size_t i = r.begin(); i != r.end(); ++i) acc += img.samples[i];
-          return acc;
-        },
-        std::plus<double>());
-  });
-  plate.densitySamples = total * (scene.clouds.temporal ? scene.clouds.frames : 1);
+  plate.densitySamples = densityTotal * (scene.clouds.temporal ? scene.clouds.frames : 1);
   plate.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plate;
 }
