@@ -18,7 +18,6 @@ CLOUDS_KERNEL_BEGIN
 
 /// The switches as the uniforms set them (any scene).
 struct DynamicSwitches {
-  static constexpr const char* name = "general";
   static bool allowInClouds(const ShaderUniforms& u) { return u.allowInClouds != 0; }
   static bool randomUnitSphere(const ShaderUniforms& u) { return u.randomUnitSphere != 0; }
   static bool slowLighting(const ShaderUniforms& u) { return u.slowLighting != 0; }
@@ -36,7 +35,6 @@ struct DynamicSwitches {
 /// cone vectors, the 5 + 1 light samples, no debug path, the robust shell intersection,
 /// the reference integration with big steps, no light cutoff, blue-noise jitter.
 struct OriginalSwitches {
-  static constexpr const char* name = "original switches";
   static constexpr bool allowInClouds(const ShaderUniforms&) { return true; }
   static constexpr bool randomUnitSphere(const ShaderUniforms&) { return false; }
   static constexpr bool slowLighting(const ShaderUniforms&) { return false; }
