@@ -11,11 +11,13 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
+#include <xmmintrin.h>
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <cmath>
@@ -46,6 +48,19 @@ struct CloudImage {
       : width(w), height(h), rgba(size_t(w) * h * 4), volumeAlpha(size_t(w) * h), cloudDistance(size_t(w) * h),
         samples(size_t(w) * h) {}
 };
+
+/// out[x] = value(x) for x in [0, n), the 16-byte-aligned middle by streaming stores: the
+/// plate's layers are written once and not read back by the render, so fetching each line
+/// before writing it (read-for-ownership) is wasted bandwidth. Ends with a fence, so the row
+/// is in memory for whoever reads it next.
+template <class Fn>
+void streamRow(float* out, int n, Fn&& value) {
+  int x = 0;
+  for (; x < n && (reinterpret_cast<uintptr_t>(out + x) & 15) != 0; ++x) out[x] = value(x);
+  for (; x + 4 <= n; x += 4) _mm_stream_ps(out + x, _mm_setr_ps(value(x), value(x + 1), value(x + 2), value(x + 3)));
+  for (; x < n; ++x) out[x] = value(x);
+  _mm_sfence();
+}
 
 /// Bilinear upscale with clamp-to-edge (the GPU sampling the low-resolution target), rows
 /// in parallel (each output pixel is a pure function of the source). The channel count is a
@@ -82,24 +97,27 @@ void upscaleBilinear(const HugeFloatBuffer& src, int sw, int sh, std::vector<flo
     const float* __restrict r1 = &src[size_t(std::clamp(iy + 1, 0, sh - 1)) * sw * ch];
     const Tap* __restrict tap = taps.data();
     float* __restrict out = &dst[size_t(y) * dw * ch];
-    for (int x = 0; x < dw; ++x) {
-      const Tap& k = tap[x];
-      if constexpr (ch == 4) {
-        // an RGBA pixel is one SSE2 vector (every x86-64 CPU has it); lerp's operations
-        using V = xsimd::batch<float, xsimd::sse2>;
+    if constexpr (ch == 4) {
+      // an RGBA pixel is one SSE2 vector (every x86-64 CPU has it; the rows are 16-byte
+      // aligned), lerp's operations, stored streaming as in streamRow
+      using V = xsimd::batch<float, xsimd::sse2>;
+      for (int x = 0; x < dw; ++x) {
+        const Tap& k = tap[x];
         const V t(k.t);
         const V a0 = V::load_unaligned(r0 + k.x0), a1 = V::load_unaligned(r0 + k.x1);
         const V b0 = V::load_unaligned(r1 + k.x0), b1 = V::load_unaligned(r1 + k.x1);
         const V a = a0 + (a1 - a0) * t, b = b0 + (b1 - b0) * t;
         _mm_stream_ps(out + x * ch, (a + (b - a) * V(ty)));
-        continue;
       }
-      for (int c = 0; c < ch; ++c) {
-        float a = kernel::lerp(r0[k.x0 + c], r0[k.x1 + c], k.t), b = kernel::lerp(r1[k.x0 + c], r1[k.x1 + c], k.t);
-        out[x * ch + c] = kernel::lerp(a, b, ty);
-      }
+      _mm_sfence();
+    } else {
+      static_assert(ch == 1, "RGBA or one channel");
+      streamRow(out, dw, [&](int x) {
+        const Tap& k = tap[x];
+        const float a = kernel::lerp(r0[k.x0], r0[k.x1], k.t), b = kernel::lerp(r1[k.x0], r1[k.x1], k.t);
+        return kernel::lerp(a, b, ty);
+      });
     }
-    if constexpr (ch == 4) _mm_sfence();  // the streaming stores reach memory before the row is read
   });
 }
 
@@ -110,8 +128,7 @@ void upscaleNearest(const HugeFloatBuffer& src, int sw, int sh, std::vector<floa
   for (int x = 0; x < dw; ++x) column[size_t(x)] = std::min(sw - 1, int(int64_t(x) * sw / dw));
   tbb::parallel_for(0, dh, [&](int y) {
     const float* row = &src[size_t(std::min(sh - 1, int(int64_t(y) * sh / dh))) * sw];
-    float* out = &dst[size_t(y) * dw];
-    for (int x = 0; x < dw; ++x) out[x] = row[column[size_t(x)]];
+    streamRow(&dst[size_t(y) * dw], dw, [&](int x) { return row[column[size_t(x)]]; });
   });
 }
 
