@@ -65,9 +65,14 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
         // spare lanes repeat a pixel of the packet and are masked off
         px[j] = std::min(x, x1 - 1);
         py[j] = std::min(y, y1 - 1);
-        Vec3<float> d = cameraDirection(job.camera, (px[j] + 0.5) / job.width, 1.0 - (py[j] + 0.5) / job.height);
+      }
+      // (the pixel forms again from j rather than read back from px/py: a vector load of
+      // what scalar stores just wrote stalls, and this loop vectorises at the full width)
+      for (int j = 0; j < W; ++j) {
+        const int x = std::min(xs + j % PW, x1 - 1), y = std::min(ys + j / PW, y1 - 1);
+        Vec3<float> d = cameraDirection(job.camera, (x + 0.5) / job.width, 1.0 - (y + 0.5) / job.height);
         rdx[j] = d.x, rdy[j] = d.y, rdz[j] = d.z;
-        pxf[j] = float(px[j]), pyf[j] = float(py[j]);
+        pxf[j] = float(x), pyf[j] = float(y);
         first[j] = skyDepth;
       }
       for (int j = 0; j < W; ++j)
