@@ -1,11 +1,11 @@
 // Large per-render buffers on transparent huge pages, where the kernel offers them.
 //
 // A 1080p plate writes ~75 MiB once (the cloud image and the plate's layers): with 4 KiB
-// pages that is ~19,000 page faults per render, each a trip through the kernel's
-// memory-cgroup accounting, 28 ms of a 0.38 s one-thread plate on the 2-core VM (the same
-// for every ISA, so it also diluted the SIMD ratio). madvise(MADV_HUGEPAGE) makes them a
-// few dozen 2 MiB faults. Only a hint: where THP is "never" or madvise fails the pages are
-// ordinary ones, and no value depends on it.
+// pages that is ~18,000 page faults per render, each a trip through the kernel's
+// memory-cgroup accounting. madvise(MADV_HUGEPAGE) makes them a few dozen 2 MiB faults
+// (3,000 faults per plate remain, elsewhere): 1.4 ms of the 33 ms a one-thread plate spends
+// outside the kernels on the 2-core VM. Only a hint: where THP is "never" or madvise fails
+// the pages are ordinary ones, and no value depends on it.
 #pragma once
 #include <cstddef>
 #include <memory>
