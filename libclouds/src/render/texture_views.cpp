@@ -13,23 +13,31 @@ namespace clouds {
 
 namespace {
 
-/// A copy of texels with 4 zero bytes after them (a 32-bit gather at the last texel stays in
-/// bounds). The copy is made later, by the function pushed to `fills`: only its capacity
-/// is set here.
-const uint8_t* padded(const std::vector<uint8_t>& texels, PaddedTextures& storage,
-                      std::vector<std::function<void()>>& fills) {
+using Fills = std::vector<std::function<void()>>;
+
+/// A kernel buffer of `bytes` in storage, filled later by fill(buffer) (one of `fills`, run
+/// in parallel): only its capacity is set here, and fill assigns within it, so the pointer
+/// returned, which the views keep, stays valid.
+template <class Fill>
+const uint8_t* deferredBuffer(size_t bytes, PaddedTextures& storage, Fills& fills, Fill fill) {
   storage.emplace_back();
-  std::vector<uint8_t>& copy = storage.back();
-  copy.reserve(texels.size() + 4);
-  fills.push_back([&copy, &texels] {
+  std::vector<uint8_t>& buffer = storage.back();
+  buffer.reserve(bytes);
+  fills.push_back([&buffer, fill] { fill(buffer); });
+  return buffer.data();
+}
+
+/// A copy of texels with 4 zero bytes after them (a 32-bit gather at the last texel stays in
+/// bounds), made later.
+const uint8_t* padded(const std::vector<uint8_t>& texels, PaddedTextures& storage, Fills& fills) {
+  return deferredBuffer(texels.size() + 4, storage, fills, [&texels](std::vector<uint8_t>& copy) {
     copy.assign(texels.size() + 4, uint8_t(0));
     std::copy(texels.begin(), texels.end(), copy.begin());
   });
-  return copy.data();
 }
 
 kernel::VolumeView volumeView(const std::vector<Volume8>& chain, const char* name, PaddedTextures& storage,
-                              std::vector<std::function<void()>>& fills) {
+                              Fills& fills) {
   if (chain.empty() || int(chain.size()) > kernel::VolumeView::kMaxLevels)
     throw Error(std::string("texture set: ") + name + " has no usable mip chain");
   kernel::VolumeView v;
@@ -42,17 +50,15 @@ kernel::VolumeView volumeView(const std::vector<Volume8>& chain, const char* nam
                   " is not a cubic power-of-two single-channel volume");
     int shift = 0;
     while ((1 << shift) < n) ++shift;
-    storage.emplace_back();
-    std::vector<uint8_t>& rows = storage.back();
-    rows.reserve(volumeRowsSize(n));
-    fills.push_back([&rows, &level] { fillVolumeRows(level, rows); });
-    v.levels[l] = {rows.data(), n, shift};
+    const uint8_t* rows = deferredBuffer(volumeRowsSize(n), storage, fills,
+                                         [&level](std::vector<uint8_t>& buffer) { fillVolumeRows(level, buffer); });
+    v.levels[l] = {rows, n, shift};
   }
   return v;
 }
 
 kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels, const char* name,
-                             PaddedTextures& storage, std::vector<std::function<void()>>& fills) {
+                             PaddedTextures& storage, Fills& fills) {
   if (img.empty() || img.channels < channels || img.channels > 4)
     throw Error(std::string("texture set: ") + name + " is empty or lacks channels");
   int shift = 0;
@@ -61,11 +67,8 @@ kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels,
   if (img.channels == 1) return {padded(img.texels, storage, fills), img.width, img.height, 1, wrap, rowShift};
   // several channels: 4-byte texels, so that a texel's offset is a shift and no 32-bit
   // gather of a texel straddles a cache line
-  storage.emplace_back();
-  std::vector<uint8_t>& copy = storage.back();
   const size_t texels = size_t(img.width) * img.height;
-  copy.reserve(texels * 4 + 4);
-  fills.push_back([&copy, &img, texels] {
+  const uint8_t* texels4 = deferredBuffer(texels * 4 + 4, storage, fills, [&img, texels](std::vector<uint8_t>& copy) {
     copy.assign(texels * 4 + 4, uint8_t(0));
     const int ch = img.channels;
     // rows in parallel: at 16 threads this copy was a visible part of the serial setup
@@ -76,7 +79,7 @@ kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels,
         for (int c = 0; c < ch; ++c) dst[x * 4 + c] = src[x * ch + c];
     });
   });
-  return {copy.data(), img.width, img.height, 4, wrap, rowShift};
+  return {texels4, img.width, img.height, 4, wrap, rowShift};
 }
 
 }  // namespace
@@ -99,7 +102,7 @@ void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows) {
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage) {
   storage.clear();
   storage.reserve(2 * kernel::VolumeView::kMaxLevels + 4);  // the views point into it: no reallocation
-  std::vector<std::function<void()>> fills;
+  Fills fills;
   kernel::ShaderTextures s;
   s.shape = volumeView(t.shape, "shape", storage, fills);
   s.detail = volumeView(t.detail, "detail", storage, fills);
