@@ -2,7 +2,6 @@
 #include "render/isa.h"
 
 #include "clouds/error.h"
-#include "kernel/switches.h"
 
 namespace clouds {
 
@@ -63,10 +62,6 @@ Fn pick(Isa isa, Fn (*scalar)(), Fn (*sse4)(), Fn (*avx2)(), Fn (*avx512)()) {
 
 TileKernels selectTileKernels(Isa isa) {
   return pick(isa, tileKernels_scalar, tileKernels_sse4, tileKernels_avx2, tileKernels_avx512);
-}
-
-bool originalSwitches(const kernel::ShaderUniforms& u, int jitter) {
-  return kernel::OriginalSwitches::matches(u, jitter);
 }
 
 ShadowFunction selectShadowFunction(Isa isa) {

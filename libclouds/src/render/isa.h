@@ -1,7 +1,6 @@
 // The one place that picks the instruction set of the tile and cloud-shadow kernels (STYLE.md 5).
 #pragma once
 #include "clouds/renderer.h"
-#include "kernel/types.h"
 #include "render/tile_job.h"
 
 namespace clouds {
@@ -31,8 +30,6 @@ MathProbeFunction mathProbeFunction_avx512();
 /// The tile kernels of an ISA; Isa::Auto is the widest this CPU runs. Throws clouds::Error
 /// when the CPU lacks the ISA asked for.
 TileKernels selectTileKernels(Isa isa);
-/// Whether a plate may run TileKernels::original: its switches are all the original's.
-bool originalSwitches(const kernel::ShaderUniforms& u, int jitter);
 /// The cloud-shadow kernel of an ISA, chosen the same way.
 ShadowFunction selectShadowFunction(Isa isa);
 /// The math probe of an ISA, chosen the same way.

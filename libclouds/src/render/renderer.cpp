@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "kernel/gpu_math.h"
+#include "kernel/switches.h"
 #include "kernel/uniforms.h"
 #include "render/huge_pages.h"
 #include "render/isa.h"
@@ -184,7 +185,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
               img.rgba.data(), img.volumeAlpha.data(), img.cloudDistance.data(), img.samples.data()};
 
   // the compile-time variant where the plate's switches allow it (kernel/switches.h)
-  const bool fixed = options.fixedSwitches && originalSwitches(u, job.jitter);
+  const bool fixed = options.fixedSwitches && kernel::OriginalSwitches::matches(u, job.jitter);
   const TileFunction renderTile = fixed ? kernels.original : kernels.general;
 
   const int tile = std::max(1, options.tileSize);

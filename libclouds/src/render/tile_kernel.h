@@ -56,9 +56,6 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   bool live[W];
   for (int ys = y0; ys < y1; ys += PH) {
     for (int xs = x0; xs < x1; xs += PW) {
-      // The per-packet set-up is a sixth of a SIMD plate's time when written lane by lane
-      // (a dozen double divisions per ray): this loop is plain SoA arithmetic, which the
-      // compiler vectorises at the build's width with the same IEEE operations.
       for (int j = 0; j < W; ++j) {
         const int x = xs + j % PW, y = ys + j / PW;
         live[j] = x < x1 && y < y1;
@@ -66,8 +63,11 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
         px[j] = std::min(x, x1 - 1);
         py[j] = std::min(y, y1 - 1);
       }
-      // (the pixel forms again from j rather than read back from px/py: a vector load of
-      // what scalar stores just wrote stalls, and this loop vectorises at the full width)
+      // The per-packet set-up is a sixth of a SIMD plate's time when written lane by lane
+      // (a dozen double divisions per ray): this loop is plain SoA arithmetic, which the
+      // compiler vectorises at the build's width with the same IEEE operations. (The pixel
+      // forms again from j rather than read back from px/py: a vector load of what scalar
+      // stores just wrote stalls.)
       for (int j = 0; j < W; ++j) {
         const int x = std::min(xs + j % PW, x1 - 1), y = std::min(ys + j / PW, y1 - 1);
         Vec3<float> d = cameraDirection(job.camera, (x + 0.5) / job.width, 1.0 - (y + 0.5) / job.height);
