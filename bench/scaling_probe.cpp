@@ -2,8 +2,9 @@
 // (the 16-core device of DEVELOPERS.md): built from the library's render, kernel, noise and
 // scene sources with the file I/O stubbed out (io_stub.cpp), so it needs only libtbb.
 //
-//   scaling_probe [threads,...] [repeats] [isa] [terrain]   e.g. scaling_probe 1,2,4,8,16 3 auto
-// ("terrain": the default scene over the default procedural terrain, camera as scenes/terrain.json)
+//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate]   e.g. scaling_probe 1,2,4,8,16 3 auto
+// ("terrain": the default scene over the default procedural terrain, camera as scenes/terrain.json;
+// "calibrate": first the host's own ceiling, see calibrate() below)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,7 +15,49 @@
 #include <utility>
 #include <vector>
 
+#include <immintrin.h>
+
 #include "clouds/renderer.h"
+
+namespace {
+
+// The host's own scaling ceiling: n threads each run the same fixed chain of arithmetic that
+// never touches memory, and the aggregate rate is compared with one thread's. A plate cannot
+// scale better than this; a host whose clock falls as cores wake (turbo bins, AVX-512
+// licences, a busy neighbour on a shared host) shows it here. Two loops: 512-bit FMAs and
+// scalar double adds.
+__attribute__((target("avx512f"), noinline)) double vectorChain(long iterations) {
+  __m512 a[8];
+  for (int k = 0; k < 8; ++k) a[k] = _mm512_set1_ps(1.f + 1e-3f * float(k));
+  const __m512 m = _mm512_set1_ps(0.999999f), c = _mm512_set1_ps(1e-7f);
+  for (long i = 0; i < iterations; ++i)
+    for (int k = 0; k < 8; ++k) a[k] = _mm512_fmadd_ps(a[k], m, c);
+  __m512 s = a[0];
+  for (int k = 1; k < 8; ++k) s = _mm512_add_ps(s, a[k]);
+  return double(_mm512_reduce_add_ps(s));
+}
+
+__attribute__((noinline)) double scalarChain(long iterations) {
+  volatile double seed = 1.0;
+  double a[4] = {seed, seed + 1, seed + 2, seed + 3};
+  for (long i = 0; i < iterations; ++i)
+    for (double& x : a) x = x * 0.9999999 + 1e-9;
+  return a[0] + a[1] + a[2] + a[3];
+}
+
+double calibrate(int n, bool wide) {
+  const long iterations = wide ? 80'000'000 : 120'000'000;
+  std::vector<std::thread> pool;
+  std::vector<double> results(static_cast<size_t>(n));
+  double* out = results.data();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < n; ++k)
+    pool.emplace_back([out, k, wide, iterations] { out[k] = wide ? vectorChain(iterations) : scalarChain(iterations); });
+  for (auto& t : pool) t.join();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> threads;
@@ -29,7 +72,42 @@ int main(int argc, char** argv) {
     scene.terrain = clouds::TerrainParams{};
     scene.camera.rotation_deg = {-20.f, 77.9f, 0.f};
   }
+  if (argc > 4 && std::string(argv[4]) == "calibrate") {
+    for (bool wide : {true, false}) {
+      double t1 = 0;
+      for (int n : threads) {
+        double best = 1e30;
+        for (int r = 0; r < 5; ++r) best = std::min(best, calibrate(n, wide));
+        if (n == threads.front()) t1 = best / n;
+        std::printf("calibrate %s  threads %2d  %.4f s  ceiling %.2fx\n", wide ? "avx512 fma " : "scalar add ", n, best,
+                    t1 * n / best);
+      }
+    }
+  }
   auto textures = clouds::loadTextures(scene);
+  if (argc > 4 && std::string(argv[4]) == "calibrate") {
+    // The workload's own ceiling: n independent one-thread plates at once (no sharing of
+    // tiles, no TBB between them), against one alone. Where these slow down too, the cores
+    // contend for something (memory, caches, clock), not for the tile loop.
+    clouds::RenderOptions o;
+    o.threads = 1;
+    o.isa = isa;
+    double alone = 0;
+    for (int n : threads) {
+      double best = 1e30;
+      for (int r = 0; r < 2; ++r) {
+        std::vector<std::thread> pool;
+        std::vector<double> seconds(static_cast<size_t>(n));
+        double* out = seconds.data();
+        for (int k = 0; k < n; ++k)
+          pool.emplace_back([&, out, k] { out[k] = clouds::renderPlate(scene, *textures, o).renderSeconds; });
+        for (auto& t : pool) t.join();
+        best = std::min(best, *std::max_element(seconds.begin(), seconds.end()));
+      }
+      if (n == threads.front()) alone = best;
+      std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
+    }
+  }
   std::printf("scaling_probe: default plate%s %dx%d ds%d steps %d, isa %s, %u hardware threads\n",
               scene.terrain ? " over terrain" : "", scene.width,
               scene.height, scene.clouds.downsample, scene.clouds.steps,
@@ -50,7 +128,8 @@ int main(int argc, char** argv) {
     std::printf("threads %2d  median %.4f s  (min %.4f)  speedup %.2fx  efficiency %.0f%%\n", n, med, runs.front().first,
                 t1 / med, 100.0 * t1 / med / n);
     const clouds::RenderTimings& t = runs[runs.size() / 2].second;  // the median run's stages
-    std::printf("           setup %.4f  clouds %.4f  upscale %.4f", t.setup, t.clouds, t.upscale);
+    std::printf("           setup %.4f  clouds %.4f (tiles %.4f)  upscale %.4f  after %.4f", t.setup, t.clouds, t.tiles,
+                t.upscale, t.afterUpscale);
     if (scene.terrain)
       std::printf("  terrain build %.4f  shadow map %.4f  full-res pass %.4f  trace %.4f CPU s (%.2f M rays)",
                   t.terrainBuild, t.cloudShadowMap, t.terrainCompose, t.traceCpu, double(t.rays) * 1e-6);

@@ -53,3 +53,20 @@ TEST(Determinism, SeedChangesTheJitterOnly) {
   Plate d = renderPlate(s, *t);
   EXPECT_TRUE(sameBits(c.rgba, d.rgba));  // without jitter the seed changes nothing
 }
+
+// The stage timings partition the render: each is measured, none overlaps another, and the
+// tile loop is part of the cloud stage (what scaling_probe reads to find serial work).
+TEST(RenderTimings, StagesAreOrderedParts) {
+  Scene s = defaultScene();
+  s.width = 64;
+  s.height = 36;
+  s.clouds.steps = 16;
+  auto t = loadTextures(s);
+  const Plate p = renderPlate(s, *t);
+  const RenderTimings& k = p.timings;
+  EXPECT_GT(k.tiles, 0.0);
+  EXPECT_LE(k.tiles, k.clouds);
+  EXPECT_GE(k.upscale, 0.0);
+  EXPECT_GE(k.afterUpscale, 0.0);
+  EXPECT_LE(k.setup + k.clouds + k.upscale + k.afterUpscale, p.renderSeconds);
+}

@@ -243,6 +243,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
         }
       }
     }, tbb::simple_partitioner());
+    timings.tiles = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     allocate.wait();
     timings.clouds = since(t);
     // (at ds = 1 both upscales are exact copies)
@@ -262,6 +263,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
     // the cloud image is done with: its 14.5 MiB (1080p, ds 2) are not held through the
     // terrain's full-resolution pass
     image.reset();
+    timings.afterUpscale = since(t);
     if (terrain) {
       terrain->compose(scene, plate);
       timings.terrainCompose = since(t);
