@@ -141,6 +141,7 @@ struct Case {
   int downsample = 2;
   int plateWidth = 1920, plateHeight = 1080;
   int terrain = 0;  ///< 1: the camera of scenes/terrain.json, 2: that view over the default procedural terrain
+  bool sequence = false;  ///< render into one reused Plate, as a sequence of frames does
 };
 
 /// The default scene (128 steps, 1 frame) at the case's plate size and downsample factor.
@@ -160,11 +161,19 @@ struct Render {
   double densitySamples = 0;
   clouds::RenderTimings timings;
 };
+/// The plate the sequence cases render into (emptied after each such case, so that its
+/// 58 MiB do not count in the next case's memory).
+clouds::Plate& sequencePlate() {
+  static clouds::Plate plate;
+  return plate;
+}
 Render renderOnce(const Case& c) {
   const clouds::Scene scene = sceneOf(c);
   const clouds::RenderOptions opt{c.isa, c.threads, 16, {}};
+  clouds::Plate fresh;
+  clouds::Plate& plate = c.sequence ? sequencePlate() : fresh;
   const auto t0 = std::chrono::steady_clock::now();
-  clouds::Plate plate = clouds::renderPlate(scene, *fixture().textures, opt);
+  clouds::renderPlate(scene, *fixture().textures, plate, opt);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   benchmark::DoNotOptimize(plate.rgba.data());
   return {s, plate.densitySamples, plate.timings};
@@ -226,6 +235,7 @@ void benchPlate(benchmark::State& state, const std::string& name, Case c, Extra 
   // references first, untimed
   double reference = 0;
   if (Reference* ref = referenceOf(c, extra)) reference = ref->get();
+  if (c.sequence) renderOnce(c);  // the sequence's first plate allocates; the timed ones reuse
   const bool hwmReset = resetPeakRss();
   const double baseMiB = statusMiB("VmRSS:");
 
@@ -253,6 +263,7 @@ void benchPlate(benchmark::State& state, const std::string& name, Case c, Extra 
   // OpenImageIO only once a PNG was used); RssFile at the end is a fair estimate of their share.
   const double fileMiB = statusMiB("RssFile:") + std::max(0.0, statusMiB("RssShmem:"));
   if (self) self->seconds = perPlate;
+  if (c.sequence) sequencePlate() = {};
 
   state.counters["seconds"] = perPlate;
   state.counters["best_s"] = best;
@@ -301,11 +312,14 @@ struct RatioResult {
   int pairs = 0;
   double bestScalar = 0, bestSimd = 0, medianPairRatio = 0, minPairRatio = 0, maxPairRatio = 0;
 };
-RatioResult gRatio;
+RatioResult gRatio, gSequenceRatio;
 
-void benchRatio(benchmark::State& state) {
-  const Case scalar{Isa::Scalar, 0, 2}, simd{Isa::Auto, 0, 2};
+/// `sequence`: both plates rendered into one reused Plate (BM_SimdRatio/sequence).
+void benchRatio(benchmark::State& state, bool sequence) {
+  Case scalar{Isa::Scalar, 0, 2}, simd{Isa::Auto, 0, 2};
+  scalar.sequence = simd.sequence = sequence;
   sceneOf(scalar);  // (bakes the textures on first use, untimed)
+  if (sequence) renderOnce(simd);  // the first plate of the sequence allocates, untimed
   std::vector<double> ratios;
   double bestScalar = 1e30, bestSimd = 1e30;
   for (auto _ : state) {
@@ -319,13 +333,16 @@ void benchRatio(benchmark::State& state) {
   std::vector<double> sorted = ratios;
   std::sort(sorted.begin(), sorted.end());
   const size_t n = sorted.size();
-  gRatio = {int(n), bestScalar, bestSimd, n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+  RatioResult& result = sequence ? gSequenceRatio : gRatio;
+  result = {int(n), bestScalar, bestSimd, n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
             sorted.front(), sorted.back()};
-  state.counters["median_pair_ratio"] = gRatio.medianPairRatio;
+  if (sequence) sequencePlate() = {};
+  state.counters["median_pair_ratio"] = result.medianPairRatio;
   state.counters["best_ratio"] = bestScalar / bestSimd;
   state.counters["best_scalar_s"] = bestScalar;
   state.counters["best_simd_s"] = bestSimd;
-  state.SetLabel(std::string("scalar vs ") + clouds::isaName(clouds::resolveIsa(Isa::Auto)) + ", pairs interleaved");
+  state.SetLabel(std::string("scalar vs ") + clouds::isaName(clouds::resolveIsa(Isa::Auto)) + ", pairs interleaved" +
+                (sequence ? ", one reused plate" : ""));
 }
 
 /// CLOUDS_BENCH_THREADS="1,2,4,8,16": the thread counts of the scaling curve (empty if unset).
@@ -348,10 +365,19 @@ void registerAll() {
   registerPlate("BM_Plate/isa:scalar/ds:2", {Isa::Scalar, 0, 2}, Extra::None, 2, &gScalarDs2);
   registerPlate("BM_Plate/isa:auto/ds:2", {Isa::Auto, 0, 2}, Extra::SpeedupVsScalar, 5);
   registerPlate("BM_Plate/isa:auto/ds:1", {Isa::Auto, 0, 1}, Extra::None, 3);
-  benchmark::RegisterBenchmark("BM_SimdRatio/interleaved/ds:2", benchRatio)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(5);
+  for (bool sequence : {false, true})
+    benchmark::RegisterBenchmark(sequence ? "BM_SimdRatio/sequence/ds:2" : "BM_SimdRatio/interleaved/ds:2",
+                                 [sequence](benchmark::State& s) { benchRatio(s, sequence); })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(5);
+  // A sequence of plates rendered into one reused Plate (an animation): no fresh 58 MiB of
+  // layers to allocate and first-touch per plate.
+  {
+    Case c{Isa::Auto, 0, 2};
+    c.sequence = true;
+    registerPlate("BM_Sequence/isa:auto/ds:2", c, Extra::None, 5);
+  }
   // The 960x540 cloud image alone (a 960x540 plate at downsample 1: the same rays as the
   // 1080p ds 2 plate, no upscale): the difference is the plate's serial upscale and buffers.
   registerPlate("BM_CloudImage/isa:scalar/960x540", {Isa::Scalar, 0, 1, 960, 540}, Extra::None, 1, &gScalarCloudImage);
@@ -377,7 +403,7 @@ const Result* find(const std::string& name) {
 }
 
 void printReport(std::FILE* out) {
-  if (gResults.empty() && gRatio.pairs == 0) return;
+  if (gResults.empty() && gRatio.pairs == 0 && gSequenceRatio.pairs == 0) return;
   const Fixture& fx = fixture();
   const double mhz = cpuMHz(), limit = loadPortLimit();
   std::fprintf(out, "\n== textures: baked in %.2f s; process peak RSS after the bake %.1f MiB (ru_maxrss)\n",
@@ -467,7 +493,15 @@ void printReport(std::FILE* out) {
     if (scalar && ds2)
       std::fprintf(out, "                              (the BM_Plate cases' means, seconds apart: %.2fx)\n",
                   scalar->seconds / ds2->seconds);
-  } else if (scalar && ds2) {
+  }
+  if (gSequenceRatio.pairs > 0) {
+    const RatioResult& q = gSequenceRatio;
+    std::fprintf(out, "   ... in a sequence:          %.2fx (%s): the same pairs into one reused plate (range %.2f-%.2f);\n"
+                "                              best of each %.3f s / %.3f s = %.2fx\n",
+                q.medianPairRatio, verdict(q.medianPairRatio >= kTargetSimdSpeedup), q.minPairRatio, q.maxPairRatio,
+                q.bestScalar, q.bestSimd, q.bestScalar / q.bestSimd);
+  }
+  if (gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && scalar && ds2) {
     std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s) (BM_Plate means; run BM_SimdRatio for the verdict)\n",
                 kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
                 verdict(scalar->seconds / ds2->seconds >= kTargetSimdSpeedup));

@@ -72,6 +72,13 @@ struct Plate {
 /// Render the scene's cloud plate (SHADER.md sections 3-7) with the given textures.
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options = {});
 
+/// The same, into `plate`, reusing its buffers: a sequence of plates (an animation, a run of
+/// GPU frames to check) rendered into one Plate allocates and first-touches its ~58 MiB of
+/// 1080p layers once rather than per plate. Every field is overwritten and the bits are those
+/// of a fresh plate; the layers a scene does not produce (the terrain's, without a terrain)
+/// are emptied. If it throws, the plate's contents are unspecified.
+void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, const RenderOptions& options = {});
+
 /// The plate composited over the scene's background (with a terrain: the beauty image),
 /// 8-bit as-is ("Gamma" space), row 0 = bottom like every Image8.
 Image8 compositePreview(const Scene& scene, const Plate& plate);

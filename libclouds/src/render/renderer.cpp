@@ -152,6 +152,12 @@ std::vector<int> tileOrder(const CameraFrame& camera, int width, int height, int
 }  // namespace
 
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options) {
+  Plate plate;
+  renderPlate(scene, textures, plate, options);
+  return plate;
+}
+
+void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, const RenderOptions& options) {
   validateScene(scene);
   const auto t0 = std::chrono::steady_clock::now();
   const kernel::ShaderUniforms u = kernel::computeUniforms(scene);
@@ -193,9 +199,14 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   const int tiles = tilesX * tilesY;
   std::atomic<int> done{0};
   std::mutex progressMutex;
-  Plate plate;
   plate.width = scene.width;
   plate.height = scene.height;
+  plate.timings = {};
+  if (!scene.terrain) {  // (a reused plate may hold an earlier terrain plate's layers)
+    plate.beauty.clear();
+    plate.depth.clear();
+    plate.cloudShadow.clear();
+  }
   plate.kernel = std::string(isaName(resolveIsa(options.isa))) + (fixed ? ", original switches" : ", general");
   const size_t full = size_t(scene.width) * scene.height;
   RenderTimings& timings = plate.timings;
@@ -216,6 +227,7 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
       timings.cloudShadowMap = since(t) - timings.terrainBuild;
     }
     // the plate's (zero-filled) vectors are allocated by other tasks while the tiles render
+    // (a reused plate's are already the size: nothing to do)
     tbb::task_group allocate;
     allocate.run([&] { resizeOnHugePages(plate.rgba, full * 4); });
     allocate.run([&] { resizeOnHugePages(plate.volumeAlpha, full); });
@@ -275,7 +287,6 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
   inArena(work);
   plate.densitySamples = densityTotal * (scene.clouds.temporal ? scene.clouds.frames : 1);
   plate.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return plate;
 }
 
 }  // namespace clouds
