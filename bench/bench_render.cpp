@@ -50,11 +50,11 @@ constexpr double kTargetTraceShare = 0.10;  ///< issue: terrain tracing "well un
 // (taken where s > 0 and detail is asked for) adds curl (bilinear, 4 x 3) and detail (8).
 constexpr double kFetchesWithoutDetail = 4 * 3 + 8;
 constexpr double kFetchesWithDetail = kFetchesWithoutDetail + 4 * 3 + 8;
-// What the gathers load at commit 7e289a5's sampling.h: one 32-bit word per multi-channel
-// texel, one per x-neighbour pair of a volume (plus a refetch of the rare wrapped pairs):
-// weather 4 + shape 4, and curl 4 + detail 4 with the detail branch.
-constexpr double kLoadsWithoutDetail = 4 + 4;
-constexpr double kLoadsWithDetail = kLoadsWithoutDetail + 4 + 4;
+// What the gathers load (sampling.h): one 32-bit word per multi-channel texel, one per 2x2
+// quad of a volume (kernel/types.h VolumeLevelView): weather 4 + shape 2, and curl 4 +
+// detail 2 with the detail branch.
+constexpr double kLoadsWithoutDetail = 4 + 2;
+constexpr double kLoadsWithDetail = kLoadsWithoutDetail + 4 + 2;
 // 2 loads per cycle per core: the load-port limit the fetch rate is compared with (a 16-lane
 // gather counts as 16 loads).
 constexpr double kLoadsPerCycle = 2;
@@ -427,8 +427,8 @@ void printReport(std::FILE* out) {
               "   weather lookups of empty march steps, 4 blue-noise and 8 high-layer texels per pixel, and\n"
               "   the fetches of inactive SIMD lanes (a gather loads all its lanes).\n",
               kFetchesWithoutDetail, kFetchesWithDetail);
-  std::fprintf(out, "   gather loads: a 16-lane gather counts as 16 loads; since 7e289a5 one 32-bit load brings a\n"
-              "   whole RGB texel or an x-neighbour pair, so the loads are %.0f..%.0f per sample, not %.0f..%.0f.\n",
+  std::fprintf(out, "   gather loads: a 16-lane gather counts as 16 loads; one 32-bit load brings a whole RGB\n"
+              "   texel or a volume's 2x2 quad, so the loads are %.0f..%.0f per sample, not %.0f..%.0f.\n",
               kLoadsWithoutDetail, kLoadsWithDetail, kFetchesWithoutDetail, kFetchesWithDetail);
   std::fprintf(out, "   load-port limit: %.0f loads/cycle/core x %.0f MHz (cpu MHz of core 0) x %d cores = %.2f G loads/s\n",
               kLoadsPerCycle, mhz, cores(), limit * 1e-9);

@@ -59,10 +59,13 @@ inline void gatherPairU8(const uint8_t* texels, int32_t idx, int32_t idxB, bool 
   b = float(texels[idxB]);
 }
 
-/// Two adjacent texels: a = texels[idx], b = texels[idx + 1] (one 32-bit gather in SIMD builds).
-inline void gatherPairU8(const uint8_t* texels, int32_t idx, float& a, float& b) {
+/// A 2x2 quad of a volume level's pair rows: the four bytes at idx (one 32-bit gather in SIMD
+/// builds), in memory order.
+inline void gatherQuadU8(const uint8_t* texels, int32_t idx, float& a, float& b, float& c, float& d) {
   a = float(texels[idx]);
   b = float(texels[idx + 1]);
+  c = float(texels[idx + 2]);
+  d = float(texels[idx + 3]);
 }
 
 // ---- moving lanes to and from memory ---------------------------------------------------

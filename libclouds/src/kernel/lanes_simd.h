@@ -167,11 +167,13 @@ inline void gatherTexelU8(const uint8_t* texels, const xsimd::batch<int32_t, A>&
 }
 
 template <class A>
-inline void gatherPairU8(const uint8_t* texels, const xsimd::batch<int32_t, A>& idx, xsimd::batch<float, A>& a,
-                         xsimd::batch<float, A>& b) {
+inline void gatherQuadU8(const uint8_t* texels, const xsimd::batch<int32_t, A>& idx, xsimd::batch<float, A>& a,
+                         xsimd::batch<float, A>& b, xsimd::batch<float, A>& c, xsimd::batch<float, A>& d) {
   auto w = gatherWordU8(texels, idx);
   a = byteOf(w, 0);
   b = byteOf(w, 1);
+  c = byteOf(w, 2);
+  d = byteOf(w, 3);
 }
 
 template <class A>

@@ -90,7 +90,7 @@ inline void sample2D(const Texture2DView& t, typename L::F u, typename L::F v, t
 }
 
 /// tex3Dlod(.r) of a cubic power-of-two volume with repeat wrap at normalised p, mip level
-/// `level`: four fetches of an x-neighbour pair (the volume's rows carry the wrapped texel).
+/// `level`: two fetches of a 2x2 quad (the volume's rows carry the wrapped texels).
 template <class L>
 inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typename L::F>& p) {
   using F = typename L::F;
@@ -99,18 +99,18 @@ inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typen
   F x = p.x * float(n) - 0.5f, y = p.y * float(n) - 0.5f, z = p.z * float(n) - 0.5f;
   F x0 = floorL(x), y0 = floorL(y), z0 = floorL(z);
   F fx = x - x0, fy = y - y0, fz = z - z0;
-  auto ix0 = wrapIndex(x0, n, Wrap::Repeat);
-  auto iy0 = wrapIndex(y0, n, Wrap::Repeat), iy1 = wrapIndex(y0 + 1.f, n, Wrap::Repeat);
+  auto ix0 = wrapIndex(x0, n, Wrap::Repeat), iy0 = wrapIndex(y0, n, Wrap::Repeat);
   auto iz0 = wrapIndex(z0, n, Wrap::Repeat), iz1 = wrapIndex(z0 + 1.f, n, Wrap::Repeat);
   const int32_t sh = lv.shift;
-  // byte offset of (x0, row) with rows of n + 1 bytes: row n + row + x0
-  auto at = [&](auto row) { return (row << sh) + row + ix0; };
+  // byte offset of pair x0 of a row, rows of n + 1 pairs: 2 (row n + row + x0)
+  auto at = [&](auto row) { return ((row << sh) + row + ix0) << 1; };
   const uint8_t* tx = lv.texels;
+  // axy z: a = x0, b = x0 + 1; the quad's bytes are (x0, y0), (x0, y1), (x1, y0), (x1, y1).
+  // Two gathers rather than four: the march waits on them (AVX-512 plate 3 % faster for
+  // twice the bytes, which the caches hold as well: see README "Data layouts").
   F a00, b00, a10, b10, a01, b01, a11, b11;
-  gatherPairU8(tx, at((iz0 << sh) + iy0), a00, b00);
-  gatherPairU8(tx, at((iz0 << sh) + iy1), a10, b10);
-  gatherPairU8(tx, at((iz1 << sh) + iy0), a01, b01);
-  gatherPairU8(tx, at((iz1 << sh) + iy1), a11, b11);
+  gatherQuadU8(tx, at((iz0 << sh) + iy0), a00, a10, b00, b10);
+  gatherQuadU8(tx, at((iz1 << sh) + iy0), a01, a11, b01, b11);
   F c00 = lerp(a00, b00, fx), c10 = lerp(a10, b10, fx);
   F c01 = lerp(a01, b01, fx), c11 = lerp(a11, b11, fx);
   F c0 = lerp(c00, c10, fy), c1 = lerp(c01, c11, fy);

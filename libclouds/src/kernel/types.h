@@ -34,11 +34,12 @@ struct Texture2DView {
   int32_t rowShift = -1;  ///< log2(width) where width is a power of two (the row offset is a shift), else -1
 };
 
-/// One level of a cubic single-channel 8-bit volume T(x, y, z), n = size texels per axis, in
-/// rows of n + 1 bytes: row r = z n + y holds T(0..n-1, y, z) and then T(0, y, z) again, so
-/// that the x-neighbour pair of the trilinear footprint is two adjacent bytes for every x,
-/// the repeat wrap included (one 32-bit fetch, no wrap test). The buffer has 3 readable bytes
-/// past its end. Built by render/texture_views.cpp.
+/// One level of a cubic single-channel 8-bit volume T(x, y, z), n = size texels per axis, as
+/// rows of n + 1 byte pairs: row r = z n + y holds, for x = 0..n, the pair T(x, y, z),
+/// T(x, y + 1, z) (x and y + 1 taken modulo n). The 32-bit word at pair x of row r is then the
+/// 2x2 quad T(x..x+1, y..y+1, z) of the trilinear footprint for every x and y, the repeat wrap
+/// included: a trilinear sample is two 32-bit fetches (z and z + 1), no wrap test. Built by
+/// render/texture_views.cpp; the buffer has 3 readable bytes past its end.
 struct VolumeLevelView {
   const uint8_t* texels = nullptr;
   int32_t size = 0;   ///< texels per axis

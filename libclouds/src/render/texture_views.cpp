@@ -1,6 +1,7 @@
 // Kernel views of a TextureSet: the wrap modes of SHADER.md section 2's table.
 #include "render/texture_views.h"
 
+#include <emmintrin.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -84,17 +85,29 @@ kernel::Texture2DView view2D(const Image8& img, kernel::Wrap wrap, int channels,
 
 }  // namespace
 
-size_t volumeRowsSize(int n) { return size_t(n) * n * (size_t(n) + 1) + 4; }
+size_t volumeRowsSize(int n) { return 2 * size_t(n) * n * (size_t(n) + 1) + 4; }
 
 void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows) {
   const int n = v.width;
   rows.assign(volumeRowsSize(n), uint8_t(0));
   tbb::parallel_for(0, n, [&](int z) {  // slices in parallel (see view2D)
     for (int y = 0; y < n; ++y) {
-      uint8_t* row = rows.data() + (size_t(z) * n + y) * (n + 1);
-      const uint8_t* src = &v.at(0, y, z);
-      std::copy(src, src + n, row);
-      row[n] = src[0];
+      uint8_t* row = rows.data() + (size_t(z) * n + y) * 2 * (n + 1);
+      const uint8_t* a = &v.at(0, y, z);
+      const uint8_t* b = &v.at(0, (y + 1) & (n - 1), z);
+      int x = 0;
+      // 16 pairs per step: this runs for every render, and the byte loop was a millisecond
+      // of a one-thread plate's set-up
+      for (; x + 16 <= n; x += 16) {
+        const __m128i ra = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + x));
+        const __m128i rb = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + x));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(row + 2 * x), _mm_unpacklo_epi8(ra, rb));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(row + 2 * x + 16), _mm_unpackhi_epi8(ra, rb));
+      }
+      for (; x <= n; ++x) {  // (x = n is the wrapped pair, x = 0 again)
+        row[2 * x] = a[x & (n - 1)];
+        row[2 * x + 1] = b[x & (n - 1)];
+      }
     }
   });
 }

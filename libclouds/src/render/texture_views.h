@@ -8,7 +8,7 @@
 namespace clouds {
 
 /// The kernels' copies of the texel buffers: 2D textures with 4 bytes of padding (the SIMD
-/// kernels gather 32 bits at byte offsets), volumes in rows of n + 1 texels
+/// kernels gather 32 bits at byte offsets), volumes as rows of y-neighbour pairs
 /// (kernel::VolumeLevelView); owned by the caller for the life of the views.
 using PaddedTextures = std::vector<std::vector<uint8_t>>;
 
