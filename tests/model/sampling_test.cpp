@@ -1,6 +1,8 @@
 // Texture sampling semantics (SHADER.md 2): wrap modes, texel centres, mip choice, orientation.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "clouds/error.h"
 #include "clouds/textures.h"
 #include "kernel/sampling.h"
@@ -87,6 +89,42 @@ TEST(Sampling, MipChainIsRoundedBoxAverage) {
   EXPECT_EQ(buildMipChain(v)[1].texels[0], 1);
   EXPECT_THROW(buildMipChain(Volume8(6, 6, 6, 1)), Error);
   EXPECT_THROW(buildMipChain(Volume8(8, 8, 4, 1)), Error);
+}
+
+// The pair rows (kernel::VolumeLevelView) against trilinear filtering of the volume itself,
+// at texel centres, between them, and across every wrapping edge; n = 8 takes the byte loop
+// of fillVolumeRows, n = 32 its 16-pair steps as well.
+TEST(Sampling, VolumePairRowsMatchTrilinearWithRepeat) {
+  for (int n : {8, 32}) {
+    Volume8 v(n, n, n, 1);
+    uint32_t state = 12345u + uint32_t(n);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) v.at(x, y, z) = uint8_t((state = state * 1664525u + 1013904223u) >> 24);
+    std::vector<uint8_t> rows;
+    fillVolumeRows(v, rows);
+    ASSERT_EQ(rows.size(), volumeRowsSize(n));
+    VolumeView view;
+    view.levelCount = 1;
+    int shift = 0;
+    while ((1 << shift) < n) ++shift;
+    view.levels[0] = {rows.data(), n, shift};
+    auto texel = [&](int x, int y, int z) { return float(v.at(x & (n - 1), y & (n - 1), z & (n - 1))); };
+    for (float fx : {0.f, 0.25f, 0.5f}) {
+      for (int i = -1; i <= n; ++i) {  // every texel, and one past each edge
+        const int j = (i * 7 + 3) % (n + 2) - 1, k = (i * 5 + 1) % (n + 2) - 1;
+        const float x = float(i) + fx, y = float(j) + 0.75f * fx, z = float(k) + 0.5f * fx;
+        const Vec3<float> p{(x + 0.5f) / float(n), (y + 0.5f) / float(n), (z + 0.5f) / float(n)};
+        // the expected value with sample3D's own operations: floor, fractions, lerps in order
+        const float px = p.x * float(n) - 0.5f, py = p.y * float(n) - 0.5f, pz = p.z * float(n) - 0.5f;
+        const int x0 = int(std::floor(px)), y0 = int(std::floor(py)), z0 = int(std::floor(pz));
+        const float tx = px - float(x0), ty = py - float(y0), tz = pz - float(z0);
+        auto row = [&](int dy, int dz) { return lerp(texel(x0, y0 + dy, z0 + dz), texel(x0 + 1, y0 + dy, z0 + dz), tx); };
+        const float want = lerp(lerp(row(0, 0), row(1, 0), ty), lerp(row(0, 1), row(1, 1), ty), tz) / 255.f;
+        ASSERT_EQ(sample3D<L>(view, 0, p), want) << "n " << n << " at " << x << ", " << y << ", " << z;
+      }
+    }
+  }
 }
 
 TEST(Sampling, VolumeOrientationAndTrilinear) {
