@@ -85,12 +85,6 @@ int main(int argc, char** argv) {
     }
   }
   auto textures = clouds::loadTextures(scene);
-  if (std::getenv("SHRINK")) {
-    auto t = std::make_shared<clouds::TextureSet>(*textures);
-    const int k = std::atoi(std::getenv("SHRINK"));
-    t->shape.erase(t->shape.begin(), t->shape.begin() + k);
-    textures = t;
-  }
   if (argc > 4 && std::string(argv[4]) == "calibrate") {
     // The workload's own ceiling: n independent one-thread plates at once (no sharing of
     // tiles, no TBB between them), against one alone. Where these slow down too, the cores

@@ -105,7 +105,8 @@ inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typen
   // byte offset of pair x0 of a row, rows of n + 1 pairs: 2 (row n + row + x0)
   auto at = [&](auto row) { return ((row << sh) + row + ix0) << 1; };
   const uint8_t* tx = lv.texels;
-  // axy z: a = x0, b = x0 + 1; the quad's bytes are (x0, y0), (x0, y1), (x1, y0), (x1, y1).
+  // a/b: x0/x0 + 1, then the y and z offsets (a10 = (x0, y0 + 1, z0)); a quad's bytes are
+  // (x0, y0), (x0, y0 + 1), (x0 + 1, y0), (x0 + 1, y0 + 1).
   // Two gathers rather than four: the march waits on them (AVX-512 plate 3 % faster for
   // twice the bytes, which the caches hold as well: see README "Data layouts").
   F a00, b00, a10, b10, a01, b01, a11, b11;

@@ -227,7 +227,7 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
       timings.cloudShadowMap = since(t) - timings.terrainBuild;
     }
     // the plate's (zero-filled) vectors are allocated by other tasks while the tiles render
-    // (a reused plate's are already the size: nothing to do)
+    // (those of a reused plate of this size are kept as they are)
     tbb::task_group allocate;
     allocate.run([&] { resizeOnHugePages(plate.rgba, full * 4); });
     allocate.run([&] { resizeOnHugePages(plate.volumeAlpha, full); });
