@@ -11,7 +11,8 @@ using namespace clouds;
 namespace {
 
 bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  // (empty layers have no data pointer to hand to memcmp)
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 void expectSamePlate(const Plate& fresh, const Plate& reused, const char* what) {
