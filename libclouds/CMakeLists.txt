@@ -15,6 +15,9 @@ target_link_libraries(clouds
   PUBLIC TBB::tbb
   PRIVATE glm::glm OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree ${CMAKE_DL_LIBS})
 set_target_properties(clouds PROPERTIES OUTPUT_NAME clouds VERSION ${PROJECT_VERSION})
+# only clouds:: is exported (exports.map says why)
+target_link_options(clouds PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map")
+set_property(TARGET clouds APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 
 # libclouds_oiio.so beside libclouds.so, in the build tree and in an installed prefix alike.
 add_library(clouds_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/oiio_images.cpp)
