@@ -6,6 +6,8 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(xsimd REQUIRED)
 find_package(embree 3 REQUIRED)
+# zlib for the PNG encoder (io/png.h); libopenexr-dev depends on zlib1g-dev
+find_package(ZLIB REQUIRED)
 
 # Debian's OpenImageIO config names /usr/include/opencv4, which does not exist
 # without OpenCV; CMake refuses imported targets with missing include paths.

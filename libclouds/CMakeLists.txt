@@ -13,7 +13,7 @@ target_include_directories(clouds
 target_compile_options(clouds PRIVATE -ffp-contract=off -fno-math-errno -Wall -Wextra)
 target_link_libraries(clouds
   PUBLIC TBB::tbb
-  PRIVATE glm::glm OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree ${CMAKE_DL_LIBS})
+  PRIVATE glm::glm OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree ZLIB::ZLIB ${CMAKE_DL_LIBS})
 set_target_properties(clouds PROPERTIES OUTPUT_NAME clouds VERSION ${PROJECT_VERSION})
 # only clouds:: is exported (exports.map says why)
 target_link_options(clouds PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map")

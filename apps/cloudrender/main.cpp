@@ -95,10 +95,7 @@ int main(int argc, char** argv) {
     if (seed) scene.clouds.seed = *seed;
     clouds::validateScene(scene);
     ensureParent(outPath, "--output");
-    if (!previewPath.empty()) {
-      ensureParent(previewPath, "--preview");
-      clouds::requirePngSupport();  // a missing OpenImageIO plugin fails here, not after the render
-    }
+    if (!previewPath.empty()) ensureParent(previewPath, "--preview");
 
     ProgressBar bar(!quiet);
     auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });

@@ -1,5 +1,5 @@
-// libclouds_oiio.so: the image formats libclouds does not decode itself (PNG, JPEG, ...),
-// through OpenImageIO. Loaded by libclouds on first use (src/io/oiio_plugin.h says why).
+// libclouds_oiio.so: reading the image formats libclouds does not decode itself (PNG, JPEG,
+// ...), through OpenImageIO. Loaded by libclouds on first use (src/io/oiio_plugin.h says why).
 #include <OpenImageIO/imageio.h>
 
 #include <memory>
@@ -73,32 +73,12 @@ Metadata readMetadata(const fs::path& path) {
   return md;
 }
 
-void writePng(const fs::path& path, const Image8& img, const Metadata& metadata) {
-  OIIO::ImageSpec spec(img.width, img.height, img.channels, OIIO::TypeDesc::UINT8);
-  const std::vector<std::string> names = imageChannelNames(img.channels);
-  spec.channelnames.assign(names.begin(), names.end());
-  spec.alpha_channel = img.channels == 2 ? 1 : img.channels == 4 ? 3 : -1;
-  // Store alpha as given: without this OpenImageIO would un-premultiply RGB by A.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  for (const auto& [key, value] : metadata) spec.attribute(key, value);  // PNG text chunks
-
-  // PNG stores the top row first: hand OpenImageIO our last row and a negative row stride.
-  const OIIO::stride_t rowBytes = OIIO::stride_t(img.width) * img.channels;
-  const uint8_t* top = img.texels.data() + size_t(img.height - 1) * rowBytes;
-  auto out = OIIO::ImageOutput::create("png");
-  if (!out) throw Error(OIIO::geterror());
-  if (!out->open(path.string(), spec)) throw Error(out->geterror());
-  const bool wrote = out->write_image(OIIO::TypeDesc::UINT8, top, OIIO::AutoStride, -rowBytes);
-  if (!out->close() || !wrote) throw Error(out->geterror());
-}
-
 }  // namespace
 
 }  // namespace clouds::io
 
 extern "C" __attribute__((visibility("default"))) const clouds::io::OiioPlugin* clouds_oiio_plugin() {
   static const clouds::io::OiioPlugin plugin{clouds::io::OiioPlugin::kVersion, clouds::io::readImage8,
-                                             clouds::io::readImageF, clouds::io::readMetadata,
-                                             clouds::io::writePng};
+                                             clouds::io::readImageF, clouds::io::readMetadata};
   return &plugin;
 }

@@ -146,6 +146,30 @@ TEST_F(Image, PngRoundTripsEveryChannelCountAndMetadata) {
   EXPECT_EQ(listing().size(), 4u);  // no temporaries left
 }
 
+// Our PNG encoder (io/png.h) against OpenImageIO's decoder: rows that favour each of the five
+// filters (flat, ramps across and down, noise), UTF-8 text, and a key PNG cannot hold.
+TEST_F(Image, PngEncoderFiltersTextAndBadKeys) {
+  for (int c : {1, 3, 4}) {
+    Image8 img(97, 40, c);
+    const Image8 noise = testing::randomImage8(97, 40, c, 7);
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 97; ++x)
+        for (int k = 0; k < c; ++k) {
+          const int band = y / 8;  // flat, x ramp, y ramp, diagonal, noise
+          img.at(x, y, k) = uint8_t(band == 0 ? 200 : band == 1 ? 3 * x + k : band == 2 ? 5 * y : band == 3 ? x + 2 * y
+                                                                                                         : noise.at(x, y, k));
+        }
+    const auto p = path("f" + std::string(1, char('0' + c)) + ".png");
+    writePng(p, img, {{"libclouds:note", "Wolke \u2601 caf\u00e9"}});
+    EXPECT_EQ(readImage8(p).texels, img.texels) << c << " channels";
+    EXPECT_EQ(readImageMetadata(p).at("libclouds:note"), "Wolke \u2601 caf\u00e9");
+  }
+  const auto bad = path("bad.png");
+  expectError([&] { writePng(bad, Image8(2, 2, 1), {{std::string(80, 'k'), "v"}}); }, {bad.string(), "PNG keyword"});
+  expectError([&] { writePng(bad, Image8(2, 2, 1), {{" lead", "v"}}); }, {bad.string(), "PNG keyword"});
+  EXPECT_FALSE(std::filesystem::exists(bad));
+}
+
 TEST_F(Image, CorruptPngAndJpgThrowNamingTheFile) {
   // Garbage with a .png name.
   std::vector<uint8_t> garbage(4000);
@@ -201,17 +225,17 @@ TEST_F(Image, OpenImageIOIsLoadedOnlyWhenAFormatNeedsIt) {
   ASSERT_FALSE(oiioMapped()) << "libclouds or the test binary links OpenImageIO (it must load it on demand)";
   Image8 img(3, 2, 3);
   for (size_t i = 0; i < img.texels.size(); ++i) img.texels[i] = uint8_t(40 * i);
-  // EXR and TGA are libclouds' own: no OpenImageIO
+  // EXR and TGA are libclouds' own, and so is writing PNG: no OpenImageIO
   writeTga(path("a.tga"), img);
   EXPECT_EQ(readImage8(path("a.tga")).texels, img.texels);
   ImageF f(3, 2, 1);
   writeImageExr(path("a.exr"), f);
   EXPECT_EQ(readImage8(path("a.exr")).width, 3);
+  writePng(path("a.png"), img, {{"libclouds:scene", "demo"}});
   EXPECT_FALSE(oiioMapped());
-  // PNG goes through the plugin, which brings OpenImageIO in
-  writePng(path("a.png"), img);
-  EXPECT_TRUE(oiioMapped());
+  // reading PNG goes through the plugin, which brings OpenImageIO in
   EXPECT_EQ(readImage8(path("a.png")).texels, img.texels);
+  EXPECT_TRUE(oiioMapped());
 }
 
 }  // namespace

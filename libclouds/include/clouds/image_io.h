@@ -48,12 +48,13 @@ void writeVolumeTga(const std::filesystem::path& path, const Volume8& v);
 void writeVolumeExr(const std::filesystem::path& path, const VolumeF& v, const Metadata& metadata = {});
 /// Write a float 2D image losslessly (32-bit float EXR) with metadata.
 void writeImageExr(const std::filesystem::path& path, const ImageF& img, const Metadata& metadata = {});
-/// Write an 8-bit image as PNG (row 0 = bottom is written as the bottom row).
+/// Write an 8-bit image as PNG (row 0 = bottom is written as the bottom row), each metadata
+/// entry as a text chunk. libclouds encodes PNG itself: writing needs no OpenImageIO.
 void writePng(const std::filesystem::path& path, const Image8& img, const Metadata& metadata = {});
-/// Throws clouds::Error if PNG (and the other formats read through OpenImageIO) cannot be
-/// used: libclouds loads OpenImageIO as a plugin on first use. A tool that will write a PNG
-/// after long work calls this first, so that a missing plugin fails before the work (it
-/// checks the plugin's file; it does not load it, which would cost its memory early).
+/// Throws clouds::Error if the formats read through OpenImageIO (PNG, JPEG, ... input)
+/// cannot be used: libclouds loads OpenImageIO as a plugin on first use. A tool that will
+/// read such an image after long work calls this first, so that a missing plugin fails
+/// before the work (it checks the plugin's file; it does not load it).
 void requirePngSupport();
 /// Write an 8-bit image as uncompressed TGA (bottom row first; 2 channels become grey,grey,grey,alpha).
 void writeTga(const std::filesystem::path& path, const Image8& img);

@@ -3,10 +3,10 @@
 // Why a plugin: OpenImageIO brings ~260 shared libraries (OpenVDB, GDAL, FFmpeg, ...)
 // whose loading and static initialisers cost ~125 MiB of resident memory (25 MiB of it
 // OpenImageIO's string table, 26 MiB OpenVDB's pages) and ~0.2 s before main() runs. A
-// render needs none of it unless it reads or writes a format other than EXR and TGA
-// (which libclouds decodes itself), so libclouds does not link it: the module
-// libclouds_oiio.so, installed beside libclouds.so, does, and oiioPlugin() dlopens it
-// the first time a PNG, JPEG, ... is read or written.
+// render needs none of it unless it reads a format other than EXR and TGA (which
+// libclouds decodes itself; it also encodes the PNGs it writes), so libclouds does not
+// link it: the module libclouds_oiio.so, installed beside libclouds.so, does, and
+// oiioPlugin() dlopens it the first time a PNG, JPEG, ... is read.
 #pragma once
 #include <filesystem>
 
@@ -18,7 +18,7 @@ namespace clouds::io {
 /// The plugin's entry points. Each throws clouds::Error naming the file on failure; both
 /// sides are built by this project, so C++ types and exceptions cross the boundary.
 struct OiioPlugin {
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;  // 2: no writePng (io/png.h encodes PNG)
   int version = kVersion;  ///< must equal kVersion (a stale module from another build is refused)
   /// The first subimage, row 0 = bottom, 8-bit (float files quantised as quantizeNearest).
   Image8 (*readImage8)(const std::filesystem::path& path) = nullptr;
@@ -26,8 +26,6 @@ struct OiioPlugin {
   ImageF (*readImageF)(const std::filesystem::path& path) = nullptr;
   /// The file's string attributes.
   Metadata (*readMetadata)(const std::filesystem::path& path) = nullptr;
-  /// A PNG of img (row 0 = bottom) at `path` (written in place: the caller makes it atomic).
-  void (*writePng)(const std::filesystem::path& path, const Image8& img, const Metadata& metadata) = nullptr;
 };
 
 /// The name of the module's one exported function, `const OiioPlugin* clouds_oiio_plugin()`.
