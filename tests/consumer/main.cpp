@@ -1,5 +1,5 @@
-// Renders a tiny plate through the installed public API only, and writes and reads back a
-// PNG preview (the installed OpenImageIO plugin).
+// Renders a tiny plate through the installed public API only, and writes a PNG preview and
+// reads it back (the reading through the installed OpenImageIO plugin).
 #include <clouds/clouds.h>
 
 #include <algorithm>
