@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "clouds/image_io.h"
+#include "common/same_bits.h"
 #include "io_test_util.h"
 
 namespace clouds {
@@ -24,9 +25,7 @@ std::vector<float> awkwardFloats(size_t n, uint32_t seed) {
   for (size_t i = 0; i < n && i < std::size(special); ++i) v[i * 3 % n] = special[i];
   return v;
 }
-bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
+using test::sameBits;
 
 class Exr : public testing::ScratchDir {};
 

@@ -1,23 +1,15 @@
 // The plate is bit-identical for any thread count and tile size, run after run.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "clouds/renderer.h"
+#include "common/same_bits.h"
+#include "render/seed_scene.h"
 
 using namespace clouds;
-
-namespace {
-bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
-}  // namespace
+using test::sameBits;
 
 TEST(Determinism, ThreadsTilesAndRuns) {
-  Scene s = defaultScene();
-  s.width = 61;  // ragged tiles
-  s.height = 37;
-  s.clouds.steps = 32;
+  Scene s = test::smallDefaultScene(61, 37, 32);  // ragged tiles
   s.clouds.downsample = 1;
   s.clouds.frames = 2;
   auto t = loadTextures(s);
@@ -38,10 +30,7 @@ TEST(Determinism, ThreadsTilesAndRuns) {
 }
 
 TEST(Determinism, SeedChangesTheJitterOnly) {
-  Scene s = defaultScene();
-  s.width = 32;
-  s.height = 18;
-  s.clouds.steps = 16;
+  Scene s = test::smallDefaultScene(32, 18, 16);
   auto t = loadTextures(s);
   Plate a = renderPlate(s, *t);
   s.clouds.seed = 5;
@@ -57,10 +46,7 @@ TEST(Determinism, SeedChangesTheJitterOnly) {
 // The stage timings partition the render: each is measured, none overlaps another, and the
 // tile loop is part of the cloud stage (what scaling_probe reads to find serial work).
 TEST(RenderTimings, StagesAreOrderedParts) {
-  Scene s = defaultScene();
-  s.width = 64;
-  s.height = 36;
-  s.clouds.steps = 16;
+  const Scene s = test::smallDefaultScene(64, 36, 16);
   auto t = loadTextures(s);
   const Plate p = renderPlate(s, *t);
   const RenderTimings& k = p.timings;

@@ -64,10 +64,7 @@ TEST(EndToEnd, SeedAssetsInsideAndAbove) {
 }
 
 TEST(EndToEnd, DefaultsNeedNoFiles) {
-  Scene s = defaultScene();
-  s.width = 64;
-  s.height = 36;
-  s.clouds.steps = 32;
+  Scene s = test::smallDefaultScene(64, 36, 32);
   auto t = loadTextures(s);
   Plate p = renderPlate(s, *t);
   Stats st = stats(p);

@@ -135,10 +135,7 @@ TEST(IsaParity, NaNLobesAndEqualBounds) {
 }
 
 TEST(IsaParity, DownsampledDefaultScene) {
-  Scene s = defaultScene();
-  s.width = 70;
-  s.height = 41;
-  s.clouds.steps = 64;
+  const Scene s = test::smallDefaultScene(70, 41, 64);
   expectSameBitsOnEveryIsa(s, "default");
 }
 

@@ -2,18 +2,14 @@
 // the buffers kept across a sequence of one size, and no stale terrain layers.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "clouds/renderer.h"
+#include "common/same_bits.h"
+#include "render/seed_scene.h"
 
 using namespace clouds;
+using test::sameBits;
 
 namespace {
-
-bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  // (empty layers have no data pointer to hand to memcmp)
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
-}
 
 void expectSamePlate(const Plate& fresh, const Plate& reused, const char* what) {
   EXPECT_EQ(fresh.width, reused.width) << what;
@@ -30,13 +26,7 @@ void expectSamePlate(const Plate& fresh, const Plate& reused, const char* what) 
   EXPECT_EQ(fresh.timings.rays, reused.timings.rays) << what;
 }
 
-Scene small(int w, int h) {
-  Scene s = defaultScene();
-  s.width = w;
-  s.height = h;
-  s.clouds.steps = 24;
-  return s;
-}
+Scene small(int w, int h) { return test::smallDefaultScene(w, h, 24); }
 
 }  // namespace
 

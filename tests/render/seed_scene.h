@@ -4,6 +4,16 @@
 
 namespace clouds::test {
 
+/// defaultScene() (its baked textures, downsample 2) at a small size and step count: the
+/// quick plate of the render tests.
+inline Scene smallDefaultScene(int width, int height, int steps) {
+  Scene s = defaultScene();
+  s.width = width;
+  s.height = height;
+  s.clouds.steps = steps;
+  return s;
+}
+
 /// defaultScene() with every texture the original shipped (the shape stays the baked one:
 /// the original's is not in the seed assets), at a small size with downsample 1.
 inline Scene seedAssetScene(int width, int height, int steps) {
