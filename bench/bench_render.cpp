@@ -484,23 +484,21 @@ void printReport(std::FILE* out) {
   const Result* scalar = find("BM_Plate/isa:scalar/ds:2");
   const Result* ds2 = find("BM_Plate/isa:auto/ds:2");
   const Result* ds1 = find("BM_Plate/isa:auto/ds:1");
-  if (gRatio.pairs > 0) {
-    std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s): median of %d interleaved pairs (range %.2f-%.2f);\n"
+  // one BM_SimdRatio case: its verdict, the pairs' range and the best-of-each ratio
+  auto printRatio = [&](const char* label, const RatioResult& q, const char* pairs) {
+    std::fprintf(out, "   %-26s %.2fx (%s): median of %d %s (range %.2f-%.2f);\n"
                 "                              best of each %.3f s / %.3f s = %.2fx\n",
-                kTargetSimdSpeedup, gRatio.medianPairRatio, verdict(gRatio.medianPairRatio >= kTargetSimdSpeedup),
-                gRatio.pairs, gRatio.minPairRatio, gRatio.maxPairRatio, gRatio.bestScalar, gRatio.bestSimd,
-                gRatio.bestScalar / gRatio.bestSimd);
+                label, q.medianPairRatio, verdict(q.medianPairRatio >= kTargetSimdSpeedup), q.pairs, pairs,
+                q.minPairRatio, q.maxPairRatio, q.bestScalar, q.bestSimd, q.bestScalar / q.bestSimd);
+  };
+  const std::string simdTarget = "SIMD >= " + std::to_string(int(kTargetSimdSpeedup)) + "x scalar:";
+  if (gRatio.pairs > 0) {
+    printRatio(simdTarget.c_str(), gRatio, "interleaved pairs");
     if (scalar && ds2)
       std::fprintf(out, "                              (the BM_Plate cases' means, seconds apart: %.2fx)\n",
                   scalar->seconds / ds2->seconds);
   }
-  if (gSequenceRatio.pairs > 0) {
-    const RatioResult& q = gSequenceRatio;
-    std::fprintf(out, "   ... in a sequence:          %.2fx (%s): the same pairs into one reused plate (range %.2f-%.2f);\n"
-                "                              best of each %.3f s / %.3f s = %.2fx\n",
-                q.medianPairRatio, verdict(q.medianPairRatio >= kTargetSimdSpeedup), q.minPairRatio, q.maxPairRatio,
-                q.bestScalar, q.bestSimd, q.bestScalar / q.bestSimd);
-  }
+  if (gSequenceRatio.pairs > 0) printRatio("... in a sequence:", gSequenceRatio, "pairs into one reused plate");
   if (gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && scalar && ds2) {
     std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s) (BM_Plate means; run BM_SimdRatio for the verdict)\n",
                 kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
