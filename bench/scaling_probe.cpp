@@ -2,9 +2,10 @@
 // (the 16-core device of DEVELOPERS.md): built from the library's render, kernel, noise and
 // scene sources with the file I/O stubbed out (io_stub.cpp), so it needs only libtbb.
 //
-//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate]   e.g. scaling_probe 1,2,4,8,16 3 auto
+//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate|reuse]   e.g. scaling_probe 1,2,4,8,16 3 auto
 // ("terrain": the default scene over the default procedural terrain, camera as scenes/terrain.json;
-// "calibrate": first the host's own ceiling, see calibrate() below)
+// "calibrate": first the host's own ceiling, see calibrate() below; "reuse": every render into
+// one Plate, as a sequence does, so that no run pays for fresh pages)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -108,8 +109,9 @@ int main(int argc, char** argv) {
       std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
     }
   }
-  std::printf("scaling_probe: default plate%s %dx%d ds%d steps %d, isa %s, %u hardware threads\n",
-              scene.terrain ? " over terrain" : "", scene.width,
+  const bool reuse = argc > 4 && std::string(argv[4]) == "reuse";
+  std::printf("scaling_probe: default plate%s%s %dx%d ds%d steps %d, isa %s, %u hardware threads\n",
+              scene.terrain ? " over terrain" : "", reuse ? " into a reused plate" : "", scene.width,
               scene.height, scene.clouds.downsample, scene.clouds.steps,
               clouds::isaName(clouds::resolveIsa(isa)), std::thread::hardware_concurrency());
   double t1 = 0;
@@ -118,9 +120,16 @@ int main(int argc, char** argv) {
     o.threads = n;
     o.isa = isa;
     std::vector<std::pair<double, clouds::RenderTimings>> runs;
+    clouds::Plate kept;
+    if (reuse) clouds::renderPlate(scene, *textures, kept, o);  // the first touch of its pages, untimed
     for (int r = 0; r < repeats; ++r) {
-      const clouds::Plate p = clouds::renderPlate(scene, *textures, o);
-      runs.emplace_back(p.renderSeconds, p.timings);
+      if (reuse) {
+        clouds::renderPlate(scene, *textures, kept, o);
+        runs.emplace_back(kept.renderSeconds, kept.timings);
+      } else {
+        const clouds::Plate p = clouds::renderPlate(scene, *textures, o);
+        runs.emplace_back(p.renderSeconds, p.timings);
+      }
     }
     std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     const double med = runs[runs.size() / 2].first;

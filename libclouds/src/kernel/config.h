@@ -10,5 +10,12 @@
 #define CLOUDS_ISA_NAMESPACE isa_base
 #endif
 
+// Forced inlining for the wide builds only (lanes_simd.h defines it before this header):
+// there GCC would call sample2D out of line and pass its channels through the stack, which
+// costs the AVX-512 plate 1 %; the scalar reference is 4 % faster with GCC's own choice.
+#ifndef CLOUDS_WIDE_INLINE
+#define CLOUDS_WIDE_INLINE inline
+#endif
+
 #define CLOUDS_KERNEL_BEGIN namespace clouds::kernel { inline namespace CLOUDS_ISA_NAMESPACE {
 #define CLOUDS_KERNEL_END } }

@@ -5,6 +5,7 @@
 // ISA's -m flags. Every operation here is a plain IEEE float32 operation lane by lane, so
 // a wide build gives the same bits as ScalarLanes (the build has no FMA contraction).
 #pragma once
+#define CLOUDS_WIDE_INLINE [[gnu::always_inline]] inline  // see kernel/config.h
 #include <immintrin.h>
 
 #include <xsimd/xsimd.hpp>
