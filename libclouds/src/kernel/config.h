@@ -11,8 +11,9 @@
 #endif
 
 // Forced inlining for the wide builds only (lanes_simd.h defines it before this header):
-// there GCC would call sample2D out of line and pass its channels through the stack, which
-// costs the AVX-512 plate 1 %; the scalar reference is 4 % faster with GCC's own choice.
+// there GCC would call sample2D and sampleWeather out of line and pass their channels through
+// the stack, which costs the AVX-512 plate 1-1.5 % each; the scalar reference is 4 % faster
+// with GCC's own choice.
 #ifndef CLOUDS_WIDE_INLINE
 #define CLOUDS_WIDE_INLINE inline
 #endif

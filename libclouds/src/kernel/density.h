@@ -23,7 +23,7 @@ inline typename L::F heightFraction(const ShaderUniforms& u, const Vec3<typename
 
 /// sampleWeather(p): the weather map at p.xz (coverage wind), r reduced by Coverage.
 template <class L>
-inline Weather<typename L::F> sampleWeather(const ShaderUniforms& u, const ShaderTextures& tx,
+CLOUDS_WIDE_INLINE Weather<typename L::F> sampleWeather(const ShaderUniforms& u, const ShaderTextures& tx,
                                             const Vec3<typename L::F>& p) {
   using F = typename L::F;
   F w[3];
