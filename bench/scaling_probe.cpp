@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
     clouds::RenderOptions o;
     o.threads = n;
     o.isa = isa;
+    if (const char* t = std::getenv("CLOUDS_PROBE_TILE")) o.tileSize = std::atoi(t);  // tile side (default 16)
     std::vector<std::pair<double, clouds::RenderTimings>> runs;
     clouds::Plate kept;
     if (reuse) clouds::renderPlate(scene, *textures, kept, o);  // the first touch of its pages, untimed
