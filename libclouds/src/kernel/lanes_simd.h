@@ -38,7 +38,8 @@ inline xsimd::batch_bool<float, A> andNot(const xsimd::batch_bool<float, A>& a, 
 template <class A>
 inline uint32_t laneBits(const xsimd::batch_bool<float, A>& m) {
   using R = typename xsimd::batch_bool<float, A>::register_type;
-  if constexpr (std::is_same_v<R, __mmask16>) return uint32_t(R(m));
+  // (by size: is_same of a vector register type drops its attributes, with a warning)
+  if constexpr (sizeof(R) == sizeof(__mmask16)) return uint32_t(R(m));
   else if constexpr (sizeof(R) == 32) return uint32_t(_mm256_movemask_ps(R(m)));
   else return uint32_t(_mm_movemask_ps(R(m)));
 }
