@@ -134,7 +134,10 @@ void writeErrorHeatmap(const std::filesystem::path& path, const CheckReport& rep
 void writeFlipHeatmap(const std::filesystem::path& path, const CheckReport& report) {
   if (!report.flipComputed) throw Error("cannot write FLIP map '" + path.string() + "': FLIP was not computed");
   std::vector<Tick> ticks;
-  for (int k = 0; k <= 10; ++k) ticks.push_back({k / 10.0, k == 0 ? "0" : k == 10 ? "1" : "." + std::to_string(k)});
+  // (".1" .. ".9" built from characters: GCC 12 misreports "." + std::to_string(k) as an
+  // overlapping memcpy, a known -Wrestrict false positive)
+  for (int k = 0; k <= 10; ++k)
+    ticks.push_back({k / 10.0, k == 0 ? "0" : k == 10 ? "1" : std::string{'.', char('0' + k)}});
   writeMap(path, report.width, report.height, report.flipMap, [](double v) { return std::clamp(v, 0.0, 1.0); }, ticks,
            {});
 }

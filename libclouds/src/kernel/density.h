@@ -24,7 +24,7 @@ inline typename L::F heightFraction(const ShaderUniforms& u, const Vec3<typename
 /// sampleWeather(p): the weather map at p.xz (coverage wind), r reduced by Coverage.
 template <class L>
 CLOUDS_WIDE_INLINE Weather<typename L::F> sampleWeather(const ShaderUniforms& u, const ShaderTextures& tx,
-                                            const Vec3<typename L::F>& p) {
+                                                        const Vec3<typename L::F>& p) {
   using F = typename L::F;
   F w[3];
   sample2D<L, 3>(tx.weather, (p.x + u.coverageWindOffset.x) * u.weatherScale,

@@ -56,7 +56,8 @@ inline auto wrapIndex(F i, int32_t n, Wrap wrap) {
 
 /// Bilinear sample of channels [0, C) of a 2D texture at normalised (u, v); out[c] in [0, 1].
 template <class L, int C>
-CLOUDS_WIDE_INLINE void sample2D(const Texture2DView& t, typename L::F u, typename L::F v, typename L::F (&out)[C]) {
+CLOUDS_WIDE_INLINE void sample2D(const Texture2DView& t, typename L::F u, typename L::F v,
+                                 typename L::F (&out)[C]) {
   using F = typename L::F;
   F x = u * float(t.width) - 0.5f, y = v * float(t.height) - 0.5f;
   F x0 = floorL(x), y0 = floorL(y);
