@@ -69,11 +69,12 @@ int main(int argc, char** argv) {
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   const clouds::Isa isa = clouds::parseIsa(argc > 3 ? argv[3] : "auto");
   clouds::Scene scene = clouds::defaultScene();  // 1920x1080, downsample 2, 128 steps
-  if (argc > 4 && std::string(argv[4]) == "terrain") {
+  const std::string mode = argc > 4 ? argv[4] : "";  // terrain, calibrate, reuse or none
+  if (mode == "terrain") {
     scene.terrain = clouds::TerrainParams{};
     scene.camera.rotation_deg = {-20.f, 77.9f, 0.f};
   }
-  if (argc > 4 && std::string(argv[4]) == "calibrate") {
+  if (mode == "calibrate") {
     for (bool wide : {true, false}) {
       double t1 = 0;
       for (int n : threads) {
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
     }
   }
   auto textures = clouds::loadTextures(scene);
-  if (argc > 4 && std::string(argv[4]) == "calibrate") {
+  if (mode == "calibrate") {
     // The workload's own ceiling: n independent one-thread plates at once (no sharing of
     // tiles, no TBB between them), against one alone. Where these slow down too, the cores
     // contend for something (memory, caches, clock), not for the tile loop.
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
       std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
     }
   }
-  const bool reuse = argc > 4 && std::string(argv[4]) == "reuse";
+  const bool reuse = mode == "reuse";
   std::printf("scaling_probe: default plate%s%s %dx%d ds%d steps %d, isa %s, %u hardware threads\n",
               scene.terrain ? " over terrain" : "", reuse ? " into a reused plate" : "", scene.width,
               scene.height, scene.clouds.downsample, scene.clouds.steps,
