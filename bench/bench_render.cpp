@@ -312,11 +312,13 @@ struct RatioResult {
   int pairs = 0;
   double bestScalar = 0, bestSimd = 0, medianPairRatio = 0, minPairRatio = 0, maxPairRatio = 0;
 };
-RatioResult gRatio, gSequenceRatio;
+RatioResult gRatio, gSequenceRatio, gOneThreadRatio;
 
 /// `sequence`: both plates rendered into one reused Plate (BM_SimdRatio/sequence).
-void benchRatio(benchmark::State& state, bool sequence) {
-  Case scalar{Isa::Scalar, 0, 2}, simd{Isa::Auto, 0, 2};
+/// `threads` 1: both on one thread (BM_SimdRatio/one-thread), the code's own ratio, apart
+/// from what two busy cores cost the SIMD plate on this VM (see bench/README.md).
+void benchRatio(benchmark::State& state, bool sequence, int threads = 0) {
+  Case scalar{Isa::Scalar, threads, 2}, simd{Isa::Auto, threads, 2};
   scalar.sequence = simd.sequence = sequence;
   sceneOf(scalar);  // (bakes the textures on first use, untimed)
   if (sequence) renderOnce(simd);  // the first plate of the sequence allocates, untimed
@@ -333,7 +335,7 @@ void benchRatio(benchmark::State& state, bool sequence) {
   std::vector<double> sorted = ratios;
   std::sort(sorted.begin(), sorted.end());
   const size_t n = sorted.size();
-  RatioResult& result = sequence ? gSequenceRatio : gRatio;
+  RatioResult& result = threads == 1 ? gOneThreadRatio : sequence ? gSequenceRatio : gRatio;
   result = {int(n), bestScalar, bestSimd, n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
             sorted.front(), sorted.back()};
   if (sequence) sequencePlate() = {};
@@ -342,7 +344,7 @@ void benchRatio(benchmark::State& state, bool sequence) {
   state.counters["best_scalar_s"] = bestScalar;
   state.counters["best_simd_s"] = bestSimd;
   state.SetLabel(std::string("scalar vs ") + clouds::isaName(clouds::resolveIsa(Isa::Auto)) + ", pairs interleaved" +
-                (sequence ? ", one reused plate" : ""));
+                (sequence ? ", one reused plate" : "") + (threads == 1 ? ", one thread" : ""));
 }
 
 /// CLOUDS_BENCH_THREADS="1,2,4,8,16": the thread counts of the scaling curve (empty if unset).
@@ -371,6 +373,10 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(5);
+  benchmark::RegisterBenchmark("BM_SimdRatio/one-thread/ds:2", [](benchmark::State& s) { benchRatio(s, false, 1); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(5);
   // A sequence of plates rendered into one reused Plate (an animation): no fresh 58 MiB of
   // layers to allocate and first-touch per plate.
   {
@@ -403,7 +409,7 @@ const Result* find(const std::string& name) {
 }
 
 void printReport(std::FILE* out) {
-  if (gResults.empty() && gRatio.pairs == 0 && gSequenceRatio.pairs == 0) return;
+  if (gResults.empty() && gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && gOneThreadRatio.pairs == 0) return;
   const Fixture& fx = fixture();
   const double mhz = cpuMHz(), limit = loadPortLimit();
   std::fprintf(out, "\n== textures: baked in %.2f s; process peak RSS after the bake %.1f MiB (ru_maxrss)\n",
@@ -499,7 +505,8 @@ void printReport(std::FILE* out) {
                   scalar->seconds / ds2->seconds);
   }
   if (gSequenceRatio.pairs > 0) printRatio("... in a sequence:", gSequenceRatio, "pairs into one reused plate");
-  if (gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && scalar && ds2) {
+  if (gOneThreadRatio.pairs > 0) printRatio("... on one thread:", gOneThreadRatio, "pairs, one thread each");
+  if (gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && gOneThreadRatio.pairs == 0 && scalar && ds2) {
     std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s) (BM_Plate means; run BM_SimdRatio for the verdict)\n",
                 kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
                 verdict(scalar->seconds / ds2->seconds >= kTargetSimdSpeedup));
