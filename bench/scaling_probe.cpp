@@ -2,10 +2,11 @@
 // (the 16-core device of DEVELOPERS.md): built from the library's render, kernel, noise and
 // scene sources with the file I/O stubbed out (io_stub.cpp), so it needs only libtbb.
 //
-//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate|reuse]   e.g. scaling_probe 1,2,4,8,16 3 auto
+//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate|reuse|pairs]   e.g. scaling_probe 1,2,4,8,16 3 auto
 // ("terrain": the default scene over the default procedural terrain, camera as scenes/terrain.json;
 // "calibrate": first the host's own ceiling, see calibrate() below; "reuse": every render into
-// one Plate, as a sequence does, so that no run pays for fresh pages)
+// one Plate, as a sequence does, so that no run pays for fresh pages; "pairs": the same n plates
+// as n one-thread plates at once and in turn on n threads, interleaved, see below)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -109,6 +110,37 @@ int main(int argc, char** argv) {
       if (n == threads.front()) alone = best;
       std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
     }
+  }
+  if (mode == "pairs") {
+    // The tile loop's own efficiency, free of the host's drift: each round renders n plates'
+    // work twice, back to back, as n one-thread plates at once (no shared tiles) and as n
+    // plates in turn on n threads. Their wall times' ratio is what sharing a plate costs.
+    using Clock = std::chrono::steady_clock;
+    for (int n : threads) {
+      if (n < 2) continue;
+      clouds::RenderOptions one, all;
+      one.threads = 1, all.threads = n;
+      one.isa = all.isa = isa;
+      std::vector<double> ratios;
+      for (int r = -1; r < repeats; ++r) {  // (round -1 warms both up, untimed)
+        auto t0 = Clock::now();
+        std::vector<std::thread> pool;
+        for (int k = 0; k < n; ++k) pool.emplace_back([&] { clouds::renderPlate(scene, *textures, one); });
+        for (auto& t : pool) t.join();
+        const double apart = std::chrono::duration<double>(Clock::now() - t0).count();
+        t0 = Clock::now();
+        for (int k = 0; k < n; ++k) clouds::renderPlate(scene, *textures, all);
+        const double shared = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (r < 0) continue;
+        ratios.push_back(apart / shared);
+        std::printf("pairs %2d threads  round %d  %d plates at once %.4f s  in turn on %d threads %.4f s  ratio %.3f\n", n,
+                    r, n, apart, n, shared, apart / shared);
+      }
+      std::sort(ratios.begin(), ratios.end());
+      std::printf("pairs %2d threads  median ratio %.3f (range %.3f-%.3f)\n", n, ratios[ratios.size() / 2], ratios.front(),
+                  ratios.back());
+    }
+    return 0;
   }
   const bool reuse = mode == "reuse";
   std::printf("scaling_probe: default plate%s%s %dx%d ds%d steps %d, isa %s, %u hardware threads\n",
