@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
         std::printf("pairs %2d threads  round %d  %d plates at once %.4f s  in turn on %d threads %.4f s  ratio %.3f\n", n,
                     r, n, apart, n, shared, apart / shared);
       }
+      if (ratios.empty()) continue;  // (repeats 0)
       std::sort(ratios.begin(), ratios.end());
       std::printf("pairs %2d threads  median ratio %.3f (range %.3f-%.3f)\n", n, ratios[ratios.size() / 2], ratios.front(),
                   ratios.back());
