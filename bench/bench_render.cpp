@@ -314,10 +314,12 @@ struct RatioResult {
 };
 RatioResult gRatio, gSequenceRatio, gOneThreadRatio;
 
-/// `sequence`: both plates rendered into one reused Plate (BM_SimdRatio/sequence).
-/// `threads` 1: both on one thread (BM_SimdRatio/one-thread), the code's own ratio, apart
-/// from what two busy cores cost the SIMD plate on this VM (see bench/README.md).
-void benchRatio(benchmark::State& state, bool sequence, int threads = 0) {
+bool anyRatio() { return gRatio.pairs > 0 || gSequenceRatio.pairs > 0 || gOneThreadRatio.pairs > 0; }
+
+/// The pairs' verdict into `result`. `sequence`: both plates rendered into one reused Plate
+/// (BM_SimdRatio/sequence). `threads` 1: both on one thread (BM_SimdRatio/one-thread), the
+/// code's own ratio, apart from how each path scales to this VM's second core (bench/README.md).
+void benchRatio(benchmark::State& state, RatioResult& result, bool sequence, int threads) {
   Case scalar{Isa::Scalar, threads, 2}, simd{Isa::Auto, threads, 2};
   scalar.sequence = simd.sequence = sequence;
   sceneOf(scalar);  // (bakes the textures on first use, untimed)
@@ -335,7 +337,6 @@ void benchRatio(benchmark::State& state, bool sequence, int threads = 0) {
   std::vector<double> sorted = ratios;
   std::sort(sorted.begin(), sorted.end());
   const size_t n = sorted.size();
-  RatioResult& result = threads == 1 ? gOneThreadRatio : sequence ? gSequenceRatio : gRatio;
   result = {int(n), bestScalar, bestSimd, n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
             sorted.front(), sorted.back()};
   if (sequence) sequencePlate() = {};
@@ -367,16 +368,19 @@ void registerAll() {
   registerPlate("BM_Plate/isa:scalar/ds:2", {Isa::Scalar, 0, 2}, Extra::None, 2, &gScalarDs2);
   registerPlate("BM_Plate/isa:auto/ds:2", {Isa::Auto, 0, 2}, Extra::SpeedupVsScalar, 5);
   registerPlate("BM_Plate/isa:auto/ds:1", {Isa::Auto, 0, 1}, Extra::None, 3);
-  for (bool sequence : {false, true})
-    benchmark::RegisterBenchmark(sequence ? "BM_SimdRatio/sequence/ds:2" : "BM_SimdRatio/interleaved/ds:2",
-                                 [sequence](benchmark::State& s) { benchRatio(s, sequence); })
+  struct RatioCase {
+    const char* name;
+    RatioResult* result;
+    bool sequence;
+    int threads;
+  };
+  for (const RatioCase& c : {RatioCase{"BM_SimdRatio/interleaved/ds:2", &gRatio, false, 0},
+                             RatioCase{"BM_SimdRatio/sequence/ds:2", &gSequenceRatio, true, 0},
+                             RatioCase{"BM_SimdRatio/one-thread/ds:2", &gOneThreadRatio, false, 1}})
+    benchmark::RegisterBenchmark(c.name, [c](benchmark::State& s) { benchRatio(s, *c.result, c.sequence, c.threads); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(5);
-  benchmark::RegisterBenchmark("BM_SimdRatio/one-thread/ds:2", [](benchmark::State& s) { benchRatio(s, false, 1); })
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime()
-      ->Iterations(5);
   // A sequence of plates rendered into one reused Plate (an animation): no fresh 58 MiB of
   // layers to allocate and first-touch per plate.
   {
@@ -409,7 +413,7 @@ const Result* find(const std::string& name) {
 }
 
 void printReport(std::FILE* out) {
-  if (gResults.empty() && gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && gOneThreadRatio.pairs == 0) return;
+  if (gResults.empty() && !anyRatio()) return;
   const Fixture& fx = fixture();
   const double mhz = cpuMHz(), limit = loadPortLimit();
   std::fprintf(out, "\n== textures: baked in %.2f s; process peak RSS after the bake %.1f MiB (ru_maxrss)\n",
@@ -506,7 +510,7 @@ void printReport(std::FILE* out) {
   }
   if (gSequenceRatio.pairs > 0) printRatio("... in a sequence:", gSequenceRatio, "pairs into one reused plate");
   if (gOneThreadRatio.pairs > 0) printRatio("... on one thread:", gOneThreadRatio, "pairs, one thread each");
-  if (gRatio.pairs == 0 && gSequenceRatio.pairs == 0 && gOneThreadRatio.pairs == 0 && scalar && ds2) {
+  if (!anyRatio() && scalar && ds2) {
     std::fprintf(out, "   SIMD >= %.0fx scalar:       %.2fx (%s) (BM_Plate means; run BM_SimdRatio for the verdict)\n",
                 kTargetSimdSpeedup, scalar->seconds / ds2->seconds,
                 verdict(scalar->seconds / ds2->seconds >= kTargetSimdSpeedup));

@@ -59,6 +59,21 @@ double calibrate(int n, bool wide) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// n independent one-thread plates on n threads at once (no shared tiles, no TBB between
+/// them): the slowest plate's render seconds.
+double platesAtOnce(int n, const clouds::Scene& scene, const clouds::TextureSet& textures, clouds::Isa isa) {
+  clouds::RenderOptions o;
+  o.threads = 1;
+  o.isa = isa;
+  std::vector<std::thread> pool;
+  std::vector<double> seconds(static_cast<size_t>(n));
+  double* out = seconds.data();
+  for (int k = 0; k < n; ++k)
+    pool.emplace_back([&, out, k] { out[k] = clouds::renderPlate(scene, textures, o).renderSeconds; });
+  for (auto& t : pool) t.join();
+  return *std::max_element(seconds.begin(), seconds.end());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,21 +107,10 @@ int main(int argc, char** argv) {
     // The workload's own ceiling: n independent one-thread plates at once (no sharing of
     // tiles, no TBB between them), against one alone. Where these slow down too, the cores
     // contend for something (memory, caches, clock), not for the tile loop.
-    clouds::RenderOptions o;
-    o.threads = 1;
-    o.isa = isa;
     double alone = 0;
     for (int n : threads) {
       double best = 1e30;
-      for (int r = 0; r < 2; ++r) {
-        std::vector<std::thread> pool;
-        std::vector<double> seconds(static_cast<size_t>(n));
-        double* out = seconds.data();
-        for (int k = 0; k < n; ++k)
-          pool.emplace_back([&, out, k] { out[k] = clouds::renderPlate(scene, *textures, o).renderSeconds; });
-        for (auto& t : pool) t.join();
-        best = std::min(best, *std::max_element(seconds.begin(), seconds.end()));
-      }
+      for (int r = 0; r < 2; ++r) best = std::min(best, platesAtOnce(n, scene, *textures, isa));
       if (n == threads.front()) alone = best;
       std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
     }
@@ -114,23 +118,18 @@ int main(int argc, char** argv) {
   if (mode == "pairs") {
     // The tile loop's own efficiency, free of the host's drift: each round renders n plates'
     // work twice, back to back, as n one-thread plates at once (no shared tiles) and as n
-    // plates in turn on n threads. Their wall times' ratio is what sharing a plate costs.
-    using Clock = std::chrono::steady_clock;
+    // plates in turn on n threads. The ratio of their render times (the slowest plate at
+    // once, the sum in turn) is what sharing a plate costs.
     for (int n : threads) {
       if (n < 2) continue;
-      clouds::RenderOptions one, all;
-      one.threads = 1, all.threads = n;
-      one.isa = all.isa = isa;
+      clouds::RenderOptions all;
+      all.threads = n;
+      all.isa = isa;
       std::vector<double> ratios;
       for (int r = -1; r < repeats; ++r) {  // (round -1 warms both up, untimed)
-        auto t0 = Clock::now();
-        std::vector<std::thread> pool;
-        for (int k = 0; k < n; ++k) pool.emplace_back([&] { clouds::renderPlate(scene, *textures, one); });
-        for (auto& t : pool) t.join();
-        const double apart = std::chrono::duration<double>(Clock::now() - t0).count();
-        t0 = Clock::now();
-        for (int k = 0; k < n; ++k) clouds::renderPlate(scene, *textures, all);
-        const double shared = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double apart = platesAtOnce(n, scene, *textures, isa);
+        double shared = 0;
+        for (int k = 0; k < n; ++k) shared += clouds::renderPlate(scene, *textures, all).renderSeconds;
         if (r < 0) continue;
         ratios.push_back(apart / shared);
         std::printf("pairs %2d threads  round %d  %d plates at once %.4f s  in turn on %d threads %.4f s  ratio %.3f\n", n,
