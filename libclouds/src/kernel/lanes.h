@@ -80,6 +80,13 @@ inline typename L::M laneMask(const bool* flags);
 template <>
 inline bool laneMask<ScalarLanes>(const bool* flags) { return flags[0]; }
 
+/// Compress store: the lanes of m of v, lowest first, to dst[0, count); returns the count.
+/// dst must have room for a whole L::width (wide builds may store every lane).
+inline int compressStore(float* dst, bool m, float v) {
+  dst[0] = v;
+  return m ? 1 : 0;
+}
+
 /// fn applied lane by lane.
 template <class Fn>
 inline float mapLanes(float x, Fn&& fn) { return fn(x); }

@@ -204,6 +204,26 @@ inline typename L::M laneMask(const bool* flags) {
   return L::F::load_aligned(f) > typename L::F(0.f);
 }
 
+/// Compress store (lanes.h): AVX-512 packs the set lanes in one instruction; narrower
+/// widths store the vector and copy the set lanes.
+template <class A>
+inline int compressStore(float* dst, const xsimd::batch_bool<float, A>& m, const xsimd::batch<float, A>& v) {
+  const uint32_t bits = laneBits(m);
+#if defined(__AVX512F__)
+  if constexpr (sizeof(v) == 64) {
+    _mm512_storeu_ps(dst, _mm512_maskz_compress_ps(__mmask16(bits), v));
+    return __builtin_popcount(bits);
+  } else
+#endif
+  {
+    alignas(64) float f[xsimd::batch<float, A>::size];
+    v.store_aligned(f);
+    int n = 0;
+    for (uint32_t b = bits; b != 0; b &= b - 1) dst[n++] = f[__builtin_ctz(b)];
+    return n;
+  }
+}
+
 /// fn applied lane by lane (the sin hashes, which must match the scalar double sin).
 template <class A, class Fn>
 inline xsimd::batch<float, A> mapLanes(const xsimd::batch<float, A>& x, Fn&& fn) {

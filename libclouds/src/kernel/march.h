@@ -127,10 +127,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
   }
   if (deferred) {
     deferred->template resolve<S>(u, tx, cosAngle, plan);
-    constexpr int W = L::width;
-    alignas(64) float r[W], g[W], b[W];
-    for (int j = 0; j < W; ++j) r[j] = deferred->rgb[j][0], g[j] = deferred->rgb[j][1], b[j] = deferred->rgb[j][2];
-    res.x = loadLanes<L>(r), res.y = loadLanes<L>(g), res.z = loadLanes<L>(b);
+    res.x = loadLanes<L>(deferred->rgb[0]), res.y = loadLanes<L>(deferred->rgb[1]), res.z = loadLanes<L>(deferred->rgb[2]);
     samples = samples + loadLanes<L>(deferred->lightSamples);
   }
   return res;
