@@ -11,8 +11,8 @@
 // The record is one row per march step that hit (the packet's vectors and the hit mask),
 // so recording is a few vector stores, packing is a compress store per row, and the
 // replay runs over rows with every lane at once: a lane's hits are its rows in order. (A
-// record per lane and hit, filled and replayed lane by lane, cost a tenth of the SIMD
-// plate in scalar bookkeeping.)
+// record per lane and hit, filled, packed and replayed lane by lane in scalar code, left
+// the one-thread AVX-512 plate 3-4 % slower.)
 #pragma once
 #include "kernel/lighting.h"
 

@@ -41,8 +41,9 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   double sum[W][6];
   // SIMD widths defer the light cones into dense batches (kernel/deferred_light.h); the
   // scalar reference keeps the inline loop. Both give the same bits (tests/render/isa_test).
-  // (default-initialised: clear() sets what is read, and value-initialising would zero its
-  // 40 KiB of hit records for every 16x16 tile)
+  // (default-initialised: value-initialising would zero its 48 KiB of rows for every 16x16
+  // tile. clear() sets the sums; the rows are written before they are read, and the cone
+  // light of a lane that marched no cone is loaded with its row but never selected)
   std::unique_ptr<DeferredLight<L>> deferred;
   if constexpr (W > 1) deferred.reset(new DeferredLight<L>);
   float first[W];
