@@ -1,6 +1,7 @@
 // Every SIMD width gives the scalar reference's bits (SHADER.md's contract; README policy).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -15,7 +16,7 @@ using namespace clouds;
 
 namespace {
 
-  // 53 x 29: ragged packets at every width
+// 53 x 29: ragged packets at every width
 Scene seedScene() { return test::seedAssetScene(53, 29, 40); }
 
 size_t firstDifference(const std::vector<float>& a, const std::vector<float>& b) {
@@ -119,6 +120,29 @@ TEST(IsaParity, LightCutoff) {
     for (size_t i = 0; i < orig.rgba.size(); i += 4)  // ...and alpha untouched
       ASSERT_EQ(orig.rgba[i + 3], cut.rgba[i + 3]) << i;
   }
+}
+
+TEST(IsaParity, LongMarchesFlushTheDeferredLight) {
+  // The SIMD widths keep a packet's hits for its light cones as rows (kernel/deferred_light.h)
+  // and resolve them mid-march when the rows run out (64 of them): the colour replayed so far
+  // carries over. Inside the layer with 1024 small steps and no early termination, rays hit
+  // far more often than that; the samples AOV proves it (6 cone samples per hit, at most
+  // 2 march samples per step).
+  Scene s = test::seedAssetScene(53, 29, 40);
+  s.camera.position = {0.f, 3000.f, 0.f};
+  s.camera.rotation_deg = {0.f, 40.f, 0.f};
+  s.clouds.integration = Integration::Convergent;
+  s.clouds.steps = 1024;
+  s.clouds.big_steps = false;
+  s.clouds.early_termination = 1.f;
+  const Plate p = renderPlate(s, *loadTextures(s));
+  float most = 0;
+  for (float v : p.samples) most = std::max(most, v);
+  const float hits = (most - 2.f * s.clouds.steps) / 6.f;
+  EXPECT_GT(hits, 200.f) << "no ray hit often enough to flush the rows";
+  expectSameBitsOnEveryIsa(s, "long marches");
+  s.clouds.light_cutoff = 0.3f;  // the last cone carries over the flush too
+  expectSameBitsOnEveryIsa(s, "long marches, light cutoff");
 }
 
 TEST(IsaParity, NaNLobesAndEqualBounds) {
