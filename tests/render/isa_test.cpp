@@ -128,7 +128,7 @@ TEST(IsaParity, LongMarchesFlushTheDeferredLight) {
   // carries over. Inside the layer with 1024 small steps and no early termination, rays hit
   // far more often than that; the samples AOV proves it (6 cone samples per hit, at most
   // 2 march samples per step).
-  Scene s = test::seedAssetScene(53, 29, 40);
+  Scene s = test::seedAssetScene(29, 17, 40);
   s.camera.position = {0.f, 3000.f, 0.f};
   s.camera.rotation_deg = {0.f, 40.f, 0.f};
   s.clouds.integration = Integration::Convergent;
