@@ -25,12 +25,15 @@ size_t firstDifference(const std::vector<float>& a, const std::vector<float>& b)
   return a.size();
 }
 
-void expectSameBitsOnEveryIsa(const Scene& s, const char* what) {
+/// Compares every width's plate of s with the scalar reference's, which goes to *reference
+/// when given.
+void expectSameBitsOnEveryIsa(const Scene& s, const char* what, Plate* reference = nullptr) {
   auto t = loadTextures(s);
   RenderOptions o;
   o.isa = Isa::Scalar;
   o.tileSize = 13;
   Plate ref = renderPlate(s, *t, o);
+  if (reference) *reference = ref;
   for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
     if (!isaSupported(isa)) continue;
     o.isa = isa;
@@ -135,12 +138,12 @@ TEST(IsaParity, LongMarchesFlushTheDeferredLight) {
   s.clouds.steps = 1024;
   s.clouds.big_steps = false;
   s.clouds.early_termination = 1.f;
-  const Plate p = renderPlate(s, *loadTextures(s));
+  Plate ref;
+  expectSameBitsOnEveryIsa(s, "long marches", &ref);
   float most = 0;
-  for (float v : p.samples) most = std::max(most, v);
+  for (float v : ref.samples) most = std::max(most, v);
   const float hits = (most - 2.f * s.clouds.steps) / 6.f;
   EXPECT_GT(hits, 200.f) << "no ray hit often enough to flush the rows";
-  expectSameBitsOnEveryIsa(s, "long marches");
   s.clouds.light_cutoff = 0.3f;  // the last cone carries over the flush too
   expectSameBitsOnEveryIsa(s, "long marches, light cutoff");
 }
