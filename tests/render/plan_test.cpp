@@ -24,6 +24,7 @@ void expectSkipsChangeNothing(const Scene& s, bool expectHighSkip, bool expectLi
   MarchPlan plan = makeMarchPlan(u, *t, grid);
   EXPECT_EQ(plan.highLayer == 0, expectHighSkip);
   EXPECT_EQ(plan.lightMarch == 0, expectLightSkip);
+  EXPECT_TRUE(plan.densityBound.enabled);  // (MarchPlan{} below has it off)
   CameraFrame cam = makeCameraFrame(s.camera, 64, 36);
   int differing = 0, nonZero = 0;
   for (int y = 0; y < 36; y += 3) {

@@ -81,7 +81,8 @@ struct DeferredLight {
         for (int s = 0; s < W; ++s) bm[s] = s < n ? 1.f : 0.f;
         F count0(0.f);
         Vec3<F> e = lightCone<L, S>(u, tx, Vec3<F>{loadLanes<L>(bx), loadLanes<L>(by), loadLanes<L>(bz)},
-                                    loadLanes<L>(bc), loadLanes<L>(bd), 0.f, loadLanes<L>(bm) > F(0.f), count0) *
+                                    loadLanes<L>(bc), loadLanes<L>(bd), 0.f, loadLanes<L>(bm) > F(0.f), count0,
+                                    plan.densityBound) *
                     u.sunLightFactor;
         storeLanes(e.x, ox), storeLanes(e.y, oy), storeLanes(e.z, oz), storeLanes(count0, oc);
         for (int s = 0; s < n; ++s) {

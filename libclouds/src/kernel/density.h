@@ -62,13 +62,48 @@ inline F cloudTypeGradient(const ShaderUniforms& u, F type, F h) {
   return smoothstep(gx, gy, h) - smoothstep(gz, gw, h);
 }
 
+/// Bounds of the shape term's factors for DensityBound (render/plan.cpp): a trilinear sample
+/// of bytes is in [0, 1] (each lerp stays within its two operands up to a rounding, three
+/// levels deep), and powInRange(1.2 - h, 0.1) for h in [0, 1] is at most 1.2^0.1 = 1.01840
+/// (tests/model/formulas_test checks every float argument).
+inline constexpr float kShapeSampleMax = 1.0001f;
+inline constexpr float kHeightPowMax = 1.0185f;
+
+/// The shape term's range for these uniforms (DensityBound), with the same float operations
+/// as cloudDensity; disabled where the zero test would not hold: the debug paths replace the
+/// shape term or the erosion, and remap needs LowFreqMax - LowFreqMin > 0 to be monotone.
+inline DensityBound densityBound(const ShaderUniforms& u) {
+  DensityBound b;
+  const float lo = u.lowFreqMin, hi = u.lowFreqMax;
+  if (u.debugNoLowFreq || u.debugNoHighFreq || !(hi - lo > 0.f)) return b;
+  b.low = remap(0.f, lo, hi, 0.f, 1.f);
+  b.high = remap(kShapeSampleMax * kHeightPowMax, lo, hi, 0.f, 1.f);
+  b.enabled = std::isfinite(b.low) && std::isfinite(b.high);
+  return b;
+}
+
 /// density(p, h, W, lod, detail) for the active lanes `m` (inactive lanes compute junk).
+/// With `bound` enabled, a call whose every active lane is proven +0 returns before
+/// sampling the shape (most of the march's samples lie above the height that the coverage
+/// allows or outside the cloud type's profile).
 template <class L, class S = DynamicSwitches>
 inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures& tx,
                                   const Vec3<typename L::F>& p, typename L::F h,
                                   const Weather<typename L::F>& W, float lod, bool detail,
-                                  typename L::M m) {
+                                  typename L::M m, const DensityBound& bound) {
   using F = typename L::F;
+  // Neither the cloud-type profile nor the coverage's height limit depends on the shape.
+  const F gradient = cloudTypeGradient(u, W.type, h);
+  const F heightLimit = saturate(h / W.coverage);
+  if (bound.enabled) {
+    // The shape term s lies in [low, high] (DensityBound), so s * gradient is at most the
+    // bound below (a float product is monotone in each factor). Where that is <= the height
+    // limit q, remap(s * gradient, q, 1, 0, 1) is <= 0, -inf or NaN (q = 1), which saturate
+    // makes +0: the density is +0 * Coverage, no lane erodes, and the result is the line
+    // at the end with s = +0.
+    const F most = select(gradient >= F(0.f), gradient * bound.high, gradient * bound.low);
+    if (none(m & (most > heightLimit))) return maxL(F(0.f) * u.sampleMultiplier, 0.f);
+  }
   // shear: the wind offset grows with height
   Vec3<F> q = p + u.windOffset;
   q = q + (u.windDirection * h) * 700.f;
@@ -81,9 +116,9 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
     // h = saturate(...) is in [0, 1] (never NaN), so 1.2 - h is in [0.2, 1.2]: powL's value
     s = remap(shape * powInRange(1.2f - h, 0.1f), u.lowFreqMin, u.lowFreqMax, 0.f, 1.f);
   }
-  s = s * cloudTypeGradient(u, W.type, h);
+  s = s * gradient;
   // coverage: remap by height over coverage, then scale by coverage (GPU Pro 7)
-  s = saturate(remap(s, saturate(h / W.coverage), 1.f, 0.f, 1.f)) * W.coverage;
+  s = saturate(remap(s, heightLimit, 1.f, 0.f, 1.f)) * W.coverage;
 
   if (S::debugNoHighFreq(u)) {
     s = remap(s, 0.2f, 1.f, 0.f, 1.f);

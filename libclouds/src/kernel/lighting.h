@@ -73,7 +73,7 @@ template <class L, class S = DynamicSwitches>
 inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextures& tx,
                                      Vec3<typename L::F> p, typename L::F cosAngle,
                                      typename L::F d, float lod, typename L::M m,
-                                     typename L::F& count) {
+                                     typename L::F& count, const DensityBound& bound) {
   using F = typename L::F;
   static constexpr Vec3<float> K[5] = {
       {-0.6f, -0.8f, -0.2f}, {1.f, -0.3f, 0.f}, {-0.7f, 0.f, 0.7f}, {-0.2f, 0.6f, -0.8f}, {0.4f, 0.3f, 0.9f}};
@@ -86,13 +86,13 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
     Vec3<F> x = p + o;
     F h = heightFraction<L>(u, x);
     Weather<F> W = sampleWeather<L>(u, tx, x);
-    acc = acc + cloudDensity<L, S>(u, tx, x, h, W, lod + float(k) * 0.5f, true, m) * rain(W);
+    acc = acc + cloudDensity<L, S>(u, tx, x, h, W, lod + float(k) * 0.5f, true, m, bound) * rain(W);
   }
   if (S::slowLighting(u)) {
     p = p + Ls * (24.f * u.lightStepLength);
     Weather<F> W = sampleWeather<L>(u, tx, p);
     F h = heightFraction<L>(u, p);
-    acc = acc + cloudDensity<L, S>(u, tx, p, h, W, lod, true, m) * 2.f;
+    acc = acc + cloudDensity<L, S>(u, tx, p, h, W, lod, true, m, bound) * 2.f;
     count = count + select(m, F(6.f), F(0.f));
     for (int j = 0; j < 23; ++j) {
       p = p + Ls * (4.25f * u.lightStepLength);
@@ -100,7 +100,7 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
       auto live = m & (W.coverage > F(0.05f));
       if (any(live)) {
         h = heightFraction<L>(u, p);
-        acc = acc + select(live, cloudDensity<L, S>(u, tx, p, h, W, lod, true, live), F(0.f));
+        acc = acc + select(live, cloudDensity<L, S>(u, tx, p, h, W, lod, true, live, bound), F(0.f));
         count = count + select(live, F(1.f), F(0.f));
       }
     }
@@ -108,7 +108,7 @@ inline Vec3<typename L::F> lightCone(const ShaderUniforms& u, const ShaderTextur
     p = p + Ls * (32.f * u.lightStepLength);
     Weather<F> W = sampleWeather<L>(u, tx, p);
     F h = heightFraction<L>(u, p);
-    acc = acc + (cloudDensity<L, S>(u, tx, p, h, W, lod + 2.f, false, m) * rain(W)) * 3.f;
+    acc = acc + (cloudDensity<L, S>(u, tx, p, h, W, lod + 2.f, false, m, bound) * rain(W)) * 3.f;
     count = count + select(m, F(6.f), F(0.f));
   }
   F e = lightEnergy<S>(u, acc, cosAngle, d);

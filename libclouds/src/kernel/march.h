@@ -74,7 +74,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
     M full = andNot(active, empty);
     if (none(full)) continue;
 
-    F d = saturate(cloudDensity<L, S>(u, tx, pos, h, W, 0.f, true, full));
+    F d = saturate(cloudDensity<L, S>(u, tx, pos, h, W, 0.f, true, full, plan.densityBound));
     samples = samples + select(full, one, F(0.f));
     M hit = full & (d > F(0.f));
     if (any(hit)) {
@@ -86,7 +86,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
         i = select(back, i - delta, i);
         pos = select(back, pos - v * delta, pos);
         Weather<F> W2 = sampleWeather<L>(u, tx, pos);
-        F d2 = saturate(cloudDensity<L, S>(u, tx, pos, h, W2, 0.f, true, back));  // h not recomputed (quirk)
+        F d2 = saturate(cloudDensity<L, S>(u, tx, pos, h, W2, 0.f, true, back, plan.densityBound));  // h not recomputed (quirk)
         samples = samples + select(back, one, F(0.f));
         d = select(back, d2, d);
       }
@@ -108,7 +108,7 @@ inline Vec4<typename L::F> raymarch(const ShaderUniforms& u, const ShaderTexture
         if (plan.lightMarch) {
           // with light_cutoff, hits behind nearly opaque cloud take the ray's last cone instead
           const M lit = S::lightCutoff(u) ? hit & !(t < F(u.lightCutoff)) : hit;
-          if (any(lit)) direct = lightCone<L, S>(u, tx, pos, cosAngle, d, 0.f, lit, samples) * u.sunLightFactor;
+          if (any(lit)) direct = lightCone<L, S>(u, tx, pos, cosAngle, d, 0.f, lit, samples, plan.densityBound) * u.sunLightFactor;
           direct = select(lit, direct, lastDirect);
           lastDirect = select(hit, direct, lastDirect);
         }

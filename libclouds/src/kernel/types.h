@@ -115,12 +115,23 @@ struct CoverageGridView {
   int32_t rowShift = 0;  ///< rows are 2^rowShift >= width cells apart (the offset is a shift)
 };
 
+/// The range of the density's shape term s = remap(shape * pow(1.2 - h, 0.1), LowFreqMin,
+/// LowFreqMax, 0, 1) over every shape value a texture can hold, for the zero test of
+/// cloudDensity (kernel/density.h): with the cloud-type gradient G, s * G is at most
+/// `high` * G (G >= 0) or `low` * G (G < 0), and where that bound does not exceed the
+/// coverage's height limit saturate(h / coverage) the density is exactly +0.
+struct DensityBound {
+  int32_t enabled = 0;  ///< 0: no zero test (the debug paths, LowFreqMax <= LowFreqMin)
+  float low = 0.f, high = 0.f;
+};
+
 /// Work a whole plate can skip with output identical to not skipping, decided once per plate
 /// (render/plan.cpp) from the uniforms and the textures.
 struct MarchPlan {
   int32_t highLayer = 1;   ///< 0: the high 2D layer is empty everywhere (its coverage is 0)
   int32_t lightMarch = 1;  ///< 0: the sun factor is 0 and the lobes are finite, so direct light is exactly 0
   CoverageGridView coverageGrid;  ///< march steps it proves empty skip the weather sample
+  DensityBound densityBound;      ///< density samples it proves 0 skip the shape and detail textures
 };
 
 }  // namespace clouds::kernel

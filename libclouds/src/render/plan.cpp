@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "kernel/density.h"
 #include "kernel/gpu_math.h"
 
 namespace clouds {
@@ -57,6 +58,9 @@ kernel::MarchPlan makeMarchPlan(const kernel::ShaderUniforms& u, const TextureSe
   if (u.sunLightFactor == 0.f && std::fabs(u.gForward) < 1.f && std::fabs(u.gBackward) < 1.f &&
       u.sunColor.x >= 0.f && u.sunColor.y >= 0.f && u.sunColor.z >= 0.f)
     plan.lightMarch = 0;
+  // Zero densities: samples above the height that the coverage allows or outside the cloud
+  // type's profile are +0 whatever the shape texture holds (kernel/density.h).
+  plan.densityBound = kernel::densityBound(u);
   return plan;
 }
 

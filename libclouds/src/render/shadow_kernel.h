@@ -21,6 +21,7 @@ void cloudShadowLanes(const ShadowJob& job) {
   // Optical depth in the shader's own unit: one density sample per light_step_length of path,
   // as the light cone counts it.
   const float perMetre = u.density / (u.lightStepLength > 0.f ? u.lightStepLength : 48.f);
+  const DensityBound bound = densityBound(u);
   for (int k0 = 0; k0 < job.n; k0 += W) {
     const Vec3<F> p{loadLanes<L>(job.px + k0), loadLanes<L>(job.py + k0), loadLanes<L>(job.pz + k0)};
     const F enter = loadLanes<L>(job.enter + k0), step = loadLanes<L>(job.step + k0);
@@ -34,7 +35,7 @@ void cloudShadowLanes(const ShadowJob& job) {
         const M m = live & (w.coverage > F(0.f));
         if (none(m)) continue;
         const F h = heightFraction<L>(u, q);
-        const F d = saturate(cloudDensity<L>(u, tx, q, h, w, 0.f, true, m));
+        const F d = saturate(cloudDensity<L>(u, tx, q, h, w, 0.f, true, m, bound));
         depth = depth + select(m, d * step, F(0.f));
       }
     }
