@@ -74,11 +74,6 @@ inline typename L::F loadLanes(const float* p);
 template <>
 inline float loadLanes<ScalarLanes>(const float* p) { return *p; }
 inline void storeLanes(float v, float* p) { *p = v; }
-/// Mask of the lanes whose flag is set.
-template <class L>
-inline typename L::M laneMask(const bool* flags);
-template <>
-inline bool laneMask<ScalarLanes>(const bool* flags) { return flags[0]; }
 
 /// Compress store: the lanes of m of v, lowest first, to dst[0, count); returns the count.
 /// dst must have room for a whole L::width (wide builds may store every lane).

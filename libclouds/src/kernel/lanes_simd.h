@@ -196,13 +196,6 @@ inline typename L::F loadLanes(const float* p) {
 }
 template <class A>
 inline void storeLanes(const xsimd::batch<float, A>& v, float* p) { v.store_aligned(p); }
-template <class L>
-  requires(L::width > 1)
-inline typename L::M laneMask(const bool* flags) {
-  alignas(64) float f[L::width];
-  for (int k = 0; k < L::width; ++k) f[k] = flags[k] ? 1.f : 0.f;
-  return L::F::load_aligned(f) > typename L::F(0.f);
-}
 
 /// Compress store (lanes.h): AVX-512 packs the set lanes in one instruction; narrower
 /// widths store the vector and copy the set lanes.

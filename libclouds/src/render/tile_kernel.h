@@ -55,6 +55,11 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   constexpr int PW = W >= 4 ? 4 : W, PH = W / PW;
   int px[W], py[W];
   bool live[W];
+  // each lane's offset in its packet, for the packet's lane mask: a vector compare of
+  // these (written once per tile) rather than a load of 16 flags that scalar stores had
+  // just written, which stalled on store-to-load forwarding (0.5 % of the SIMD plate)
+  alignas(64) float laneX[W], laneY[W];
+  for (int j = 0; j < W; ++j) laneX[j] = float(j % PW), laneY[j] = float(j / PW);
   for (int ys = y0; ys < y1; ys += PH) {
     for (int xs = x0; xs < x1; xs += PW) {
       for (int j = 0; j < W; ++j) {
@@ -84,7 +89,7 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       if (jitter == 1) storeLanes(U, uu), storeLanes(V, vv);
       RayInput<L> in;
       in.rd = {loadLanes<L>(rdx), loadLanes<L>(rdy), loadLanes<L>(rdz)};
-      in.valid = laneMask<L>(live);
+      in.valid = ((loadLanes<L>(laneX) + float(xs)) < F(float(x1))) & ((loadLanes<L>(laneY) + float(ys)) < F(float(y1)));
       const LayerSpan<L> span = layerSpan<L, S>(u, in.rd, in.valid);
       if (job.depth) {
         // the terrain (one packet), for the lanes whose result can depend on it
