@@ -65,7 +65,7 @@ inline F cloudTypeGradient(const ShaderUniforms& u, F type, F h) {
 /// Bounds of the shape term's factors for DensityBound (render/plan.cpp): a trilinear sample
 /// of bytes is in [0, 1] (each lerp stays within its two operands up to a rounding, three
 /// levels deep), and powInRange(1.2 - h, 0.1) for h in [0, 1] is at most 1.2^0.1 = 1.01840
-/// (tests/model/formulas_test checks every float argument).
+/// (tests/model/density_bound_test.cpp checks both, the pow at every float argument).
 inline constexpr float kShapeSampleMax = 1.0001f;
 inline constexpr float kHeightPowMax = 1.0185f;
 
@@ -99,8 +99,8 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
     // The shape term s lies in [low, high] (DensityBound), so s * gradient is at most the
     // bound below (a float product is monotone in each factor). Where that is <= the height
     // limit q, remap(s * gradient, q, 1, 0, 1) is <= 0, -inf or NaN (q = 1), which saturate
-    // makes +0: the density is +0 * Coverage, no lane erodes, and the result is the line
-    // at the end with s = +0.
+    // makes +0: s is +0 * Coverage = +0, no lane erodes, and the function's last line
+    // returns what this one does.
     const F most = select(gradient >= F(0.f), gradient * bound.high, gradient * bound.low);
     if (none(m & (most > heightLimit))) return maxL(F(0.f) * u.sampleMultiplier, 0.f);
   }
