@@ -46,15 +46,16 @@ constexpr double kTargetPeakMiB = 200.0;
 constexpr double kTargetTraceShare = 0.10;  ///< issue: terrain tracing "well under 10%" of the plate
 
 // ---- texel fetches of one density() call (kernel/density.h, kernel/sampling.h) ---------------
-// weather: bilinear, 4 texels x 3 channels; shape: trilinear, 8 texels. The detail branch
+// weather: bilinear, 4 texels x 3 channels; a call that the zero test (DensityBound) proves
+// +0 reads nothing more. Otherwise the shape: trilinear, 8 texels; and the detail branch
 // (taken where s > 0 and detail is asked for) adds curl (bilinear, 4 x 3) and detail (8).
-constexpr double kFetchesWithoutDetail = 4 * 3 + 8;
-constexpr double kFetchesWithDetail = kFetchesWithoutDetail + 4 * 3 + 8;
+constexpr double kFetchesProvenZero = 4 * 3;
+constexpr double kFetchesWithDetail = kFetchesProvenZero + 8 + 4 * 3 + 8;
 // What the gathers load (sampling.h): one 32-bit word per multi-channel texel, one per 2x2
-// quad of a volume (kernel/types.h VolumeLevelView): weather 4 + shape 2, and curl 4 +
+// quad of a volume (kernel/types.h VolumeLevelView): weather 4, shape 2, and curl 4 +
 // detail 2 with the detail branch.
-constexpr double kLoadsWithoutDetail = 4 + 2;
-constexpr double kLoadsWithDetail = kLoadsWithoutDetail + 4 + 2;
+constexpr double kLoadsProvenZero = 4;
+constexpr double kLoadsWithDetail = kLoadsProvenZero + 2 + 4 + 2;
 // 2 loads per cycle per core: the load-port limit the fetch rate is compared with (a 16-lane
 // gather counts as 16 loads).
 constexpr double kLoadsPerCycle = 2;
@@ -431,28 +432,28 @@ void printReport(std::FILE* out) {
   }
 
   std::fprintf(out, "\n== cost model: texel fetches per plate, estimated from the kernels' structure\n");
-  std::fprintf(out, "   per density() call: lower bound %.0f texels (weather bilinear 4 x 3 channels + shape trilinear 8,\n"
-              "   no detail branch), upper bound %.0f (+ curl 4 x 3 + detail 8, as if every sample took the\n"
-              "   detail branch); how many took it cannot be seen from outside the library. Not counted: the\n"
-              "   weather lookups of empty march steps, 4 blue-noise and 8 high-layer texels per pixel, and\n"
-              "   the fetches of inactive SIMD lanes (a gather loads all its lanes).\n",
-              kFetchesWithoutDetail, kFetchesWithDetail);
+  std::fprintf(out, "   per density() call: lower bound %.0f texels (weather bilinear 4 x 3 channels only, as if the\n"
+              "   zero test proved every sample +0), upper bound %.0f (+ shape trilinear 8, curl 4 x 3 and\n"
+              "   detail 8, as if every sample took the detail branch); which did cannot be seen from outside\n"
+              "   the library. Not counted: the weather lookups of empty march steps, 4 blue-noise and 8\n"
+              "   high-layer texels per pixel, and the fetches of inactive SIMD lanes (a gather loads all its lanes).\n",
+              kFetchesProvenZero, kFetchesWithDetail);
   std::fprintf(out, "   gather loads: a 16-lane gather counts as 16 loads; one 32-bit load brings a whole RGB\n"
               "   texel or a volume's 2x2 quad, so the loads are %.0f..%.0f per sample, not %.0f..%.0f.\n",
-              kLoadsWithoutDetail, kLoadsWithDetail, kFetchesWithoutDetail, kFetchesWithDetail);
+              kLoadsProvenZero, kLoadsWithDetail, kFetchesProvenZero, kFetchesWithDetail);
   std::fprintf(out, "   load-port limit: %.0f loads/cycle/core x %.0f MHz (cpu MHz of core 0) x %d cores = %.2f G loads/s\n",
               kLoadsPerCycle, mhz, cores(), limit * 1e-9);
   std::fprintf(out, "   %-32s %8s %9s %7s %13s %13s %13s %13s\n", "case", "s/plate", "Msamples", "smp/px", "Gtexels lo-hi",
               "Gtexel/s", "of limit", "loads of lim.");
   auto pct = [&](double perSecond) { return limit > 0 ? 100 * perSecond / limit : 0; };
   for (const Result& r : gResults) {
-    const double lo = r.densitySamples * kFetchesWithoutDetail / r.seconds;
+    const double lo = r.densitySamples * kFetchesProvenZero / r.seconds;
     const double hi = r.densitySamples * kFetchesWithDetail / r.seconds;
-    const double loadsLo = r.densitySamples * kLoadsWithoutDetail / r.seconds;
+    const double loadsLo = r.densitySamples * kLoadsProvenZero / r.seconds;
     const double loadsHi = r.densitySamples * kLoadsWithDetail / r.seconds;
     std::fprintf(out, "   %-32s %8.3f %9.1f %7.1f %6.2f-%-6.2f %6.2f-%-6.2f %5.1f-%-5.1f%% %5.1f-%-5.1f%%\n", r.name.c_str(),
                 r.seconds, r.densitySamples * 1e-6, r.densitySamples / r.cloudPixels,
-                r.densitySamples * kFetchesWithoutDetail * 1e-9, r.densitySamples * kFetchesWithDetail * 1e-9,
+                r.densitySamples * kFetchesProvenZero * 1e-9, r.densitySamples * kFetchesWithDetail * 1e-9,
                 lo * 1e-9, hi * 1e-9, pct(lo), pct(hi), pct(loadsLo), pct(loadsHi));
   }
 
