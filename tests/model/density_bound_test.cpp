@@ -5,9 +5,9 @@
 #include <cstring>
 #include <random>
 
+#include "clouds/textures.h"
 #include "kernel/density.h"
 #include "kernel/uniforms.h"
-#include "render/plan.h"
 #include "render/texture_views.h"
 #include "render/tile_kernel.h"
 
