@@ -6,6 +6,7 @@
 #include <random>
 
 #include "clouds/textures.h"
+#include "common/every_float.h"
 #include "kernel/density.h"
 #include "kernel/uniforms.h"
 #include "render/texture_views.h"
@@ -35,16 +36,8 @@ TEST(DensityBound, HeightPowerStaysUnderItsBound) {
   // h = saturate(...) is in [0, 1], so the argument 1.2 - h is in [1.2f - 1, 1.2f], inside
   // [0.2f, 1.2f]: every float there
   FlushDenormals ftz;  // as the kernels run
-  uint32_t lo, hi;
-  const float a = 0.2f, b = 1.2f;
-  std::memcpy(&lo, &a, 4);
-  std::memcpy(&hi, &b, 4);
   float most = 0.f;
-  for (uint32_t bits = lo; bits <= hi; ++bits) {
-    float x;
-    std::memcpy(&x, &bits, 4);
-    most = std::max(most, powInRange(x, 0.1f));
-  }
+  test::forEveryFloat(0.2f, 1.2f, [&](float x) { most = std::max(most, powInRange(x, 0.1f)); });
   EXPECT_LE(most, kHeightPowMax);
   EXPECT_GT(most, 1.0183f);  // 1.2^0.1 = 1.018399: the bound is not loose by much
 }

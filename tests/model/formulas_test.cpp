@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "common/every_float.h"
 #include "kernel/lighting.h"
 #include "kernel/uniforms.h"
 #include "render/tile_kernel.h"
@@ -73,17 +74,11 @@ TEST(GpuMath, ExpLog2PowAgreeWithLibmToAFewUlp) {
 // on every float of its domain [0.2, 1.2], and on a wider range of exponents.
 TEST(GpuMath, PowInRangeIsPowLOnItsDomain) {
   FlushDenormals ftz;  // as the kernels run
-  uint32_t lo, hi;
-  const float a = 0.2f, b = 1.2f;
-  std::memcpy(&lo, &a, 4);
-  std::memcpy(&hi, &b, 4);
   size_t differ = 0;
-  for (uint32_t bits = lo; bits <= hi; ++bits) {
-    float x;
-    std::memcpy(&x, &bits, 4);
+  test::forEveryFloat(0.2f, 1.2f, [&](float x) {
     const float p = powL(x, 0.1f), q = powInRange(x, 0.1f);
     differ += std::memcmp(&p, &q, 4) != 0;
-  }
+  });
   EXPECT_EQ(differ, 0u);
   for (float y : {0.5f, 1.5f, 2.f, 7.f})
     for (float x : {1e-30f, 1e-3f, 0.5f, 1.f, 3.f, 1e6f, 1e12f}) {
