@@ -95,8 +95,7 @@ TEST(DensityBound, ProvenZeroIsTheFullEvaluation) {
         ASSERT_EQ(std::memcmp(&full, &tested, 4), 0)
             << "shape " << shape << " range " << r.lo << ".." << r.hi << " h " << h << " coverage " << w.coverage
             << " type " << w.type << ": " << full << " vs " << tested;
-        const float g = cloudTypeGradient(u, w.type, h);
-        const float most = g >= 0.f ? g * bound.high : g * bound.low;
+        const float most = shapeTermMost(bound, cloudTypeGradient(u, w.type, h));
         (most > saturate(h / w.coverage) ? open : proven)++;
       }
       EXPECT_GT(proven, 1000) << shape << " " << r.lo;

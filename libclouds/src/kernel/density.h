@@ -82,6 +82,13 @@ inline DensityBound densityBound(const ShaderUniforms& u) {
   return b;
 }
 
+/// The largest shape term times the cloud-type gradient can give (DensityBound): the
+/// bound's high end for a gradient >= 0, its low end for a negative one.
+template <class F>
+inline F shapeTermMost(const DensityBound& bound, F gradient) {
+  return select(gradient >= F(0.f), gradient * bound.high, gradient * bound.low);
+}
+
 /// density(p, h, W, lod, detail) for the active lanes `m` (inactive lanes compute junk).
 /// With `bound` enabled, a call whose every active lane is proven +0 returns before
 /// sampling the shape (most of the march's samples lie above the height that the coverage
@@ -96,13 +103,12 @@ inline typename L::F cloudDensity(const ShaderUniforms& u, const ShaderTextures&
   const F gradient = cloudTypeGradient(u, W.type, h);
   const F heightLimit = saturate(h / W.coverage);
   if (bound.enabled) {
-    // The shape term s lies in [low, high] (DensityBound), so s * gradient is at most the
-    // bound below (a float product is monotone in each factor). Where that is <= the height
+    // The shape term s lies in [low, high] (DensityBound), so s * gradient is at most
+    // shapeTermMost (a float product is monotone in each factor). Where that is <= the height
     // limit q, remap(s * gradient, q, 1, 0, 1) is <= 0, -inf or NaN (q = 1), which saturate
     // makes +0: s is +0 * Coverage = +0, no lane erodes, and the function's last line
     // returns what this one does.
-    const F most = select(gradient >= F(0.f), gradient * bound.high, gradient * bound.low);
-    if (none(m & (most > heightLimit))) return maxL(F(0.f) * u.sampleMultiplier, 0.f);
+    if (none(m & (shapeTermMost(bound, gradient) > heightLimit))) return maxL(F(0.f) * u.sampleMultiplier, 0.f);
   }
   // shear: the wind offset grows with height
   Vec3<F> q = p + u.windOffset;
