@@ -57,6 +57,18 @@ TEST(HugePages, BufferHoldsWhatIsWritten) {
   }
 }
 
+// From 1 MiB up a buffer starts on a 2 MiB boundary, so that all of it can be huge pages
+// (a plain mapping of the cloud image's 2 MiB layers got none).
+TEST(HugePages, LargeBuffersStartOnAHugePageBoundary) {
+  for (size_t n : {size_t(960) * 540, size_t(960) * 540 * 4, (size_t(1) << 18) + 1, size_t(3) << 20}) {
+    HugeFloatBuffer b(n);
+    EXPECT_EQ(uintptr_t(b.data()) % (size_t(2) << 20), 0u) << n << " floats";
+    b.data()[0] = 1.f;
+    b.data()[n - 1] = 2.f;  // the last element is inside the mapping
+    EXPECT_EQ(b[n - 1], 2.f);
+  }
+}
+
 TEST(HugePages, ResizeZeroFillsLikeVector) {
   std::vector<float> v{1.f, 2.f};
   resizeOnHugePages(v, size_t(4) << 20);
