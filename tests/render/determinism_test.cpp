@@ -1,6 +1,8 @@
 // The plate is bit-identical for any thread count and tile size, run after run.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "clouds/renderer.h"
 #include "common/same_bits.h"
 #include "render/seed_scene.h"
@@ -9,22 +11,30 @@ using namespace clouds;
 using test::sameBits;
 
 TEST(Determinism, ThreadsTilesAndRuns) {
-  Scene s = test::smallDefaultScene(61, 37, 32);  // ragged tiles
-  s.clouds.downsample = 1;
-  s.clouds.frames = 2;
-  auto t = loadTextures(s);
-  RenderOptions base;
-  base.threads = 1;
-  base.tileSize = 16;
-  Plate ref = renderPlate(s, *t, base);
-  for (int threads : {1, 2, 16}) {
-    for (int tile : {1, 7, 16, 64}) {
-      RenderOptions o;
-      o.threads = threads;
-      o.tileSize = tile;
-      Plate p = renderPlate(s, *t, o);
-      EXPECT_TRUE(sameBits(ref.rgba, p.rgba)) << threads << " threads, tile " << tile;
-      EXPECT_TRUE(sameBits(ref.samples, p.samples)) << threads << " threads, tile " << tile;
+  // downsample 1 (the upscale is a copy) and 3 (bilinear bands of the tile rows, render/upscale.h)
+  for (int ds : {1, 3}) {
+    Scene s = test::smallDefaultScene(61 * ds, 37 * ds + ds - 1, 32);  // ragged tiles
+    s.clouds.downsample = ds;
+    s.clouds.frames = 2;
+    auto t = loadTextures(s);
+    RenderOptions base;
+    base.threads = 1;
+    base.tileSize = 16;
+    Plate ref = renderPlate(s, *t, base);
+    for (int threads : {1, 2, 16}) {
+      for (int tile : {1, 7, 16, 64}) {
+        RenderOptions o;
+        o.threads = threads;
+        o.tileSize = tile;
+        Plate p = renderPlate(s, *t, o);
+        const std::string what = "ds " + std::to_string(ds) + ", " + std::to_string(threads) + " threads, tile " +
+                                 std::to_string(tile);
+        EXPECT_TRUE(sameBits(ref.rgba, p.rgba)) << what;
+        EXPECT_TRUE(sameBits(ref.volumeAlpha, p.volumeAlpha)) << what;
+        EXPECT_TRUE(sameBits(ref.cloudDistance, p.cloudDistance)) << what;
+        EXPECT_TRUE(sameBits(ref.samples, p.samples)) << what;
+        EXPECT_EQ(ref.densitySamples, p.densitySamples) << what;
+      }
     }
   }
 }

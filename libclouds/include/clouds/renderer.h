@@ -40,9 +40,12 @@ struct RenderTimings {
   double terrainBuild = 0;    ///< heightfield (file or procedural) and its Embree BVH
   double cloudShadowMap = 0;  ///< the terrain's cloud-shadow map
   double clouds = 0;          ///< the cloud image's tiles (with a terrain, their depth rays included)
-  double tiles = 0;           ///< of `clouds`, the tile loop alone (the rest waits for the plate's buffers)
-  double upscale = 0;         ///< the cloud image to the plate's resolution
-  double afterUpscale = 0;    ///< the sample count's reduction and the cloud image's release
+  /// Of `clouds`, the tile loop alone (the rest waits for the plate's buffers). The tiles'
+  /// threads also upscale each band of rows to the plate's resolution as soon as its tiles
+  /// are done, so most of the upscale is inside this.
+  double tiles = 0;
+  double upscale = 0;         ///< the bands left to upscale after the tile loop (the last tile rows')
+  double afterUpscale = 0;    ///< the cloud image's release
   double terrainCompose = 0;  ///< full-resolution terrain rays, ground shading, beauty/depth/shadow images
   /// Seconds spent inside Embree's ray queries (depth, primary and shadow rays), summed over
   /// threads: their CPU seconds while every thread has a core of its own (clock time inside

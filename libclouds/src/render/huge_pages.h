@@ -22,6 +22,7 @@ class HugeFloatBuffer {
  public:
   explicit HugeFloatBuffer(size_t n);
   float* data() { return data_.get(); }
+  const float* data() const { return data_.get(); }
   const float& operator[](size_t i) const { return data_[i]; }
   size_t size() const { return size_; }
 
