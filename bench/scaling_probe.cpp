@@ -2,15 +2,18 @@
 // (the 16-core device of DEVELOPERS.md): built from the library's render, kernel, noise and
 // scene sources with the file I/O stubbed out (io_stub.cpp), so it needs only libtbb.
 //
-//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate|reuse|pairs]   e.g. scaling_probe 1,2,4,8,16 3 auto
+//   scaling_probe [threads,...] [repeats] [isa] [terrain|calibrate|reuse|pairs|parity]   e.g. scaling_probe 1,2,4,8,16 3 auto
 // ("terrain": the default scene over the default procedural terrain, camera as scenes/terrain.json;
 // "calibrate": first the host's own ceiling, see calibrate() below; "reuse": every render into
 // one Plate, as a sequence does, so that no run pays for fresh pages; "pairs": the same n plates
-// as n one-thread plates at once and in turn on n threads, interleaved, see below)
+// as n one-thread plates at once and in turn on n threads, interleaved, see below; "parity":
+// every ISA this CPU has against scalar, bit for bit, for a build machine without AVX-512)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -114,6 +117,60 @@ int main(int argc, char** argv) {
       if (n == threads.front()) alone = best;
       std::printf("calibrate %d one-thread plates at once: slowest %.4f s  ceiling %.2fx\n", n, best, alone * n / best);
     }
+  }
+  if (mode == "parity") {
+    // The default plate, the terrain view and a camera inside the layer, on the last thread
+    // count given: every supported ISA's layers against the scalar kernels'. Exit status 1 on
+    // any difference.
+    int differences = 0;
+    for (int view = 0; view < 3; ++view) {
+      clouds::Scene s = clouds::defaultScene();
+      const char* name = "default";
+      if (view == 1) {
+        s.terrain = clouds::TerrainParams{};
+        s.camera.rotation_deg = {-20.f, 77.9f, 0.f};
+        name = "terrain";
+      } else if (view == 2) {
+        s.camera.position = {0.f, 3000.f, 0.f};
+        s.camera.rotation_deg = {0.f, 40.f, 0.f};
+        name = "inside";
+      }
+      auto tx = clouds::loadTextures(s);
+      clouds::RenderOptions o;
+      o.threads = threads.back();
+      o.tileSize = 13;  // ragged tiles
+      o.isa = clouds::Isa::Scalar;
+      const clouds::Plate ref = clouds::renderPlate(s, *tx, o);
+      for (clouds::Isa other : {clouds::Isa::Sse4, clouds::Isa::Avx2, clouds::Isa::Avx512}) {
+        if (!clouds::isaSupported(other)) {
+          std::printf("parity %-8s %-7s not supported here\n", name, clouds::isaName(other));
+          continue;
+        }
+        o.isa = other;
+        const clouds::Plate p = clouds::renderPlate(s, *tx, o);
+        size_t first = SIZE_MAX;
+        const char* layer = "";
+        auto compare = [&](const std::vector<float>& a, const std::vector<float>& b, const char* what) {
+          if (first != SIZE_MAX) return;
+          if (a.size() != b.size()) first = 0, layer = what;
+          for (size_t i = 0; i < a.size() && first == SIZE_MAX; ++i)
+            if (std::memcmp(&a[i], &b[i], sizeof(float)) != 0) first = i, layer = what;
+        };
+        compare(ref.rgba, p.rgba, "rgba");
+        compare(ref.samples, p.samples, "samples");
+        compare(ref.cloudDistance, p.cloudDistance, "cloud_distance");
+        compare(ref.beauty, p.beauty, "beauty");
+        compare(ref.depth, p.depth, "depth");
+        compare(ref.cloudShadow, p.cloudShadow, "cloud_shadow");
+        if (first == SIZE_MAX) {
+          std::printf("parity %-8s %-7s identical to scalar (%s)\n", name, clouds::isaName(other), p.kernel.c_str());
+        } else {
+          ++differences;
+          std::printf("parity %-8s %-7s DIFFERS from scalar: %s float %zu\n", name, clouds::isaName(other), layer, first);
+        }
+      }
+    }
+    return differences ? 1 : 0;
   }
   if (mode == "pairs") {
     // The tile loop's own efficiency, free of the host's drift: each round renders n plates'
