@@ -49,6 +49,21 @@ void expectSameBitsOnEveryIsa(const Scene& s, const char* what, Plate* reference
 
 }  // namespace
 
+// The parity tests compare the widths this CPU can run: one without AVX-512 (this project's
+// CI has been both kinds) shows as a skip here rather than passing in silence.
+TEST(IsaParity, WidthsThisCpuLacks) {
+  std::string lacking;
+  Isa widest = Isa::Scalar;
+  for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
+    if (isaSupported(isa)) widest = isa;
+    else lacking += std::string(lacking.empty() ? "" : ", ") + isaName(isa);
+  }
+  EXPECT_EQ(resolveIsa(Isa::Auto), widest);  // auto takes the widest kernels the CPU runs
+  if (!lacking.empty())
+    GTEST_SKIP() << "no parity test ran the " << lacking << " kernels: this CPU lacks them "
+                 << "(bench/scaling_probe's parity mode checks them on a machine that has them)";
+}
+
 TEST(IsaParity, BelowInsideAbove) {
   Scene s = seedScene();
   expectSameBitsOnEveryIsa(s, "below");
