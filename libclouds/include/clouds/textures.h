@@ -25,7 +25,9 @@ struct TextureSet {
 
 /// Load the scene's textures; a texture with no path is the built-in default, baked
 /// in-process once and cached for the life of the process. Throws clouds::Error naming
-/// the file or the scene key on bad input.
+/// the file or the scene key on bad input. The set is immutable: the kernels' copies of it
+/// are made here and kept with it, so a render of it copies nothing (a copy of the set may
+/// be changed; it is then laid out per render).
 std::shared_ptr<const TextureSet> loadTextures(const Scene& scene, const ProgressFn& progress = {});
 
 /// Build the GPU mip chain of a cubic power-of-two volume from channel `channel`:

@@ -8,6 +8,7 @@
 
 #include "kernel/density.h"
 #include "kernel/gpu_math.h"
+#include "render/prepared_textures.h"
 
 namespace clouds {
 
@@ -41,7 +42,14 @@ kernel::MarchPlan makeMarchPlan(const kernel::ShaderUniforms& u, const TextureSe
   // sample. The cells' verdict for this plate's Coverage is decided here, once per cell, with
   // the kernel's own float operations (it was a division and four more vector operations
   // on every march step).
-  plan.coverageGrid = buildCoverageGrid(t.weather, 3, gridStorage);
+  // (a set from loadTextures has its max-coverage cells already, render/prepared_textures.h)
+  if (const PreparedTextures* p = preparedTextures(t)) {
+    gridStorage = p->coverageCells;
+    plan.coverageGrid = p->coverageMax;
+    plan.coverageGrid.cells = gridStorage.data();
+  } else {
+    plan.coverageGrid = buildCoverageGrid(t.weather, kCoverageGridShift, gridStorage);
+  }
   // High layer: cov = saturate(bilinear(weather.r) - CoverageHigh) and the layer's alpha is
   // remap(a, 1 - cov, 1, 0, 1) * cov, which saturate() turns into 0 (or NaN -> 0) at cov = 0.
   // Bilinear filtering never exceeds the largest texel, so max(r)/255 <= CoverageHigh

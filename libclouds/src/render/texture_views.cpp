@@ -9,6 +9,7 @@
 #include <string>
 
 #include "clouds/error.h"
+#include "render/prepared_textures.h"
 
 namespace clouds {
 
@@ -113,6 +114,7 @@ void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows) {
 }
 
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage) {
+  if (const PreparedTextures* p = preparedTextures(t)) return p->views;  // laid out when loaded
   storage.clear();
   storage.reserve(2 * kernel::VolumeView::kMaxLevels + 4);  // the views point into it: no reallocation
   Fills fills;

@@ -17,8 +17,9 @@ size_t volumeRowsSize(int n);
 /// Cubic single-channel volume level v in kernel::VolumeLevelView's rows.
 void fillVolumeRows(const Volume8& v, std::vector<uint8_t>& rows);
 
-/// Kernel views of a texture set, pointing into `storage`. Throws Error for a volume level
-/// that is not a cubic power-of-two single-channel volume.
+/// Kernel views of a texture set, pointing into `storage`, or for a set from loadTextures
+/// into the layouts kept with it (render/prepared_textures.h; `storage` is then untouched).
+/// Throws Error for a volume level that is not a cubic power-of-two single-channel volume.
 kernel::ShaderTextures makeShaderTextures(const TextureSet& t, PaddedTextures& storage);
 
 }  // namespace clouds

@@ -6,6 +6,7 @@
 
 #include "clouds/error.h"
 #include "clouds/image_io.h"
+#include "render/prepared_textures.h"
 
 namespace clouds {
 
@@ -134,7 +135,7 @@ std::shared_ptr<const TextureSet> loadTextures(const Scene& scene, const Progres
   set->alto = image(t.alto, 1, "alto", [] { return quantizeNearest(bakeAlto()); });
   source("alto", t.alto, "baked default 1024x512");
   step();
-  return set;
+  return withPreparedTextures(std::move(*set));  // the kernels' layouts, made once
 }
 
 }  // namespace clouds
