@@ -390,7 +390,7 @@ void registerAll() {
     registerPlate("BM_Sequence/isa:auto/ds:2", c, Extra::None, 5);
   }
   // The 960x540 cloud image alone (a 960x540 plate at downsample 1: the same rays as the
-  // 1080p ds 2 plate, no upscale): the difference is the plate's serial upscale and buffers.
+  // 1080p ds 2 plate, no upscale): the difference is the plate's upscale and 1080p buffers.
   registerPlate("BM_CloudImage/isa:scalar/960x540", {Isa::Scalar, 0, 1, 960, 540}, Extra::None, 1, &gScalarCloudImage);
   registerPlate("BM_CloudImage/isa:auto/960x540", {Isa::Auto, 0, 1, 960, 540}, Extra::SpeedupVsScalar, 3);
   for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512})
