@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
     if (noFlip && !flipmapPath.empty()) throw clouds::Error("--flipmap needs FLIP: drop --no-flip");
     opt.flip = !noFlip;
     opt.horizonRow = horizonRow;
+    // the candidate first: a missing or broken file fails before a reference is rendered
+    const clouds::CheckPlate candidate = clouds::readCheckPlate(candidatePath);
     clouds::CheckPlate reference;
     if (isSceneFile(referencePath)) {
       clouds::Scene scene = clouds::loadScene(referencePath);
@@ -128,7 +130,6 @@ int main(int argc, char** argv) {
       if (width || height) throw clouds::Error("--width/--height apply to a scene reference only");
       reference = clouds::readCheckPlate(referencePath);
     }
-    const clouds::CheckPlate candidate = clouds::readCheckPlate(candidatePath);
     clouds::CheckReport report = clouds::comparePlates(reference, candidate, opt);
     report.reference = referencePath;
     report.candidate = candidatePath;

@@ -188,4 +188,15 @@ TEST_F(CloudcheckCli, SceneReferenceIsRenderedAndCompared) {
   EXPECT_NE(r.err.find("size mismatch"), std::string::npos) << r.err;
 }
 
+// A missing candidate fails before the reference is rendered (a 1080p reference is seconds
+// of work): with a scene whose own textures are missing too, the candidate is what it names.
+TEST_F(CloudcheckCli, MissingCandidateFailsBeforeTheRender) {
+  const fs::path scene = dir / "unrenderable.json";
+  std::ofstream(scene) << R"({"textures": {"weather": "no-such-weather.png"}})";
+  const Result r = run(scene.string() + " " + (dir / "no-such-frame.exr").string());
+  EXPECT_EQ(r.status, 3);
+  EXPECT_NE(r.err.find("no-such-frame.exr"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("no-such-weather.png"), std::string::npos) << r.err;
+}
+
 #endif  // CLOUDS_CLOUDCHECK
