@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "clouds/error.h"
 #include "clouds/renderer.h"
 #include "render/isa.h"
 #include "render/seed_scene.h"
@@ -59,6 +60,22 @@ TEST(IsaParity, WidthsThisCpuLacks) {
     else lacking += std::string(lacking.empty() ? "" : ", ") + isaName(isa);
   }
   EXPECT_EQ(resolveIsa(Isa::Auto), widest);  // auto takes the widest kernels the CPU runs
+  // asking for kernels the CPU lacks is an error that names them and what it has instead
+  const Scene s = test::seedAssetScene(8, 4, 8);
+  auto t = loadTextures(s);
+  for (Isa isa : {Isa::Sse4, Isa::Avx2, Isa::Avx512}) {
+    if (isaSupported(isa)) continue;
+    RenderOptions o;
+    o.isa = isa;
+    try {
+      renderPlate(s, *t, o);
+      ADD_FAILURE() << isaName(isa) << " rendered on a CPU without it";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string("cannot run the ") + isaName(isa)), std::string::npos) << what;
+      EXPECT_NE(what.find(std::string("widest are ") + isaName(widest)), std::string::npos) << what;
+    }
+  }
   if (!lacking.empty())
     GTEST_SKIP() << "no parity test ran the " << lacking << " kernels: this CPU lacks them "
                  << "(bench/scaling_probe's parity mode checks them on a machine that has them)";

@@ -49,7 +49,9 @@ namespace {
 template <class Fn>
 Fn pick(Isa isa, Fn (*scalar)(), Fn (*sse4)(), Fn (*avx2)(), Fn (*avx512)()) {
   const Isa r = resolveIsa(isa);
-  if (!isaSupported(r)) throw Error(std::string("this CPU cannot run the ") + isaName(r) + " kernels");
+  if (!isaSupported(r))
+    throw Error(std::string("this CPU cannot run the ") + isaName(r) + " kernels (its widest are " +
+                isaName(resolveIsa(Isa::Auto)) + ", which --isa auto picks)");
   switch (r) {
     case Isa::Sse4: return sse4();
     case Isa::Avx2: return avx2();
