@@ -28,16 +28,12 @@ void streamRow(float* out, int n, Fn&& value) {
   _mm_sfence();
 }
 
-/// The bilinear source rows of output row y of dh, from sh rows: the GPU's texel-centre
-/// maths in float, clamp-to-edge.
-struct RowTaps {
-  int r0, r1;
-  float t;
-};
-RowTaps bilinearRow(int y, int sh, int dh) {
-  const float fy = (float(y) + 0.5f) / float(dh) * float(sh) - 0.5f;
-  const int iy = int(std::floor(fy));
-  return {std::clamp(iy, 0, sh - 1), std::clamp(iy + 1, 0, sh - 1), fy - float(iy)};
+/// The bilinear taps of output texel o of d along an axis of s source texels (a row or a
+/// column): the GPU's texel-centre maths in float, clamp-to-edge.
+BandedUpscale::Tap texelTaps(int o, int s, int d) {
+  const float f = (float(o) + 0.5f) / float(d) * float(s) - 0.5f;
+  const int i = int(std::floor(f));
+  return {std::clamp(i, 0, s - 1), std::clamp(i + 1, 0, s - 1), f - float(i)};
 }
 
 int nearestIndex(int x, int s, int d) { return std::min(s - 1, int(int64_t(x) * s / d)); }
@@ -61,9 +57,9 @@ BandedUpscale::BandedUpscale(const CloudImage& image, int tile, int tilesX, Plat
     band.y1 = y + 1;
     previous = b;
     if (!same) {
-      const RowTaps r = bilinearRow(y, sh, dh);
-      band.needFirst = std::min(band.needFirst, r.r0 / tile);
-      band.needLast = std::max(band.needLast, r.r1 / tile);
+      const Tap r = texelTaps(y, sh, dh);
+      band.needFirst = std::min(band.needFirst, r.i0 / tile);
+      band.needLast = std::max(band.needLast, r.i1 / tile);
     }
   }
   // The columns' taps and weights are the same for every row: computed once (the same
@@ -71,9 +67,7 @@ BandedUpscale::BandedUpscale(const CloudImage& image, int tile, int tilesX, Plat
   taps_.resize(size_t(dw));
   nearestX_.resize(size_t(dw));
   for (int x = 0; x < dw; ++x) {
-    const float fx = (float(x) + 0.5f) / float(dw) * float(sw) - 0.5f;
-    const int ix = int(std::floor(fx));
-    taps_[size_t(x)] = {std::clamp(ix, 0, sw - 1), std::clamp(ix + 1, 0, sw - 1), fx - float(ix)};
+    taps_[size_t(x)] = texelTaps(x, sw, dw);
     nearestX_[size_t(x)] = nearestIndex(x, sw, dw);
   }
   rowTiles_ = std::make_unique<std::atomic<int>[]>(size_t(tileRows));
@@ -137,33 +131,33 @@ void BandedUpscale::run(const Band& b) {
   const Tap* __restrict tap = taps_.data();
   const int* __restrict column = nearestX_.data();
   for (int y = b.y0; y < b.y1; ++y) {
-    const RowTaps r = bilinearRow(y, sh, dh);
+    const Tap r = texelTaps(y, sh, dh);
     const size_t o = size_t(y) * dw;
     {
       // RGBA: a pixel is one SSE2 vector (every x86-64 CPU has it; the rows are 16-byte
       // aligned), lerp's operations lane by lane, stored streaming as in streamRow.
       // (__restrict: the output row never overlaps the source.)
       using V = xsimd::batch<float, xsimd::sse2>;
-      const float* __restrict r0 = &image_.rgba[size_t(r.r0) * sw * 4];
-      const float* __restrict r1 = &image_.rgba[size_t(r.r1) * sw * 4];
+      const float* __restrict r0 = &image_.rgba[size_t(r.i0) * sw * 4];
+      const float* __restrict r1 = &image_.rgba[size_t(r.i1) * sw * 4];
       float* __restrict out = plate_.rgba.data() + o * 4;
       const V ty(r.t);
       for (int x = 0; x < dw; ++x) {
         const Tap& k = tap[x];
         const V t(k.t);
-        const V a0 = V::load_unaligned(r0 + k.x0 * 4), a1 = V::load_unaligned(r0 + k.x1 * 4);
-        const V b0 = V::load_unaligned(r1 + k.x0 * 4), b1 = V::load_unaligned(r1 + k.x1 * 4);
+        const V a0 = V::load_unaligned(r0 + k.i0 * 4), a1 = V::load_unaligned(r0 + k.i1 * 4);
+        const V b0 = V::load_unaligned(r1 + k.i0 * 4), b1 = V::load_unaligned(r1 + k.i1 * 4);
         const V a = a0 + (a1 - a0) * t, c = b0 + (b1 - b0) * t;
         _mm_stream_ps(out + x * 4, (a + (c - a) * ty));
       }
       _mm_sfence();
     }
     {
-      const float* __restrict r0 = &image_.volumeAlpha[size_t(r.r0) * sw];
-      const float* __restrict r1 = &image_.volumeAlpha[size_t(r.r1) * sw];
+      const float* __restrict r0 = &image_.volumeAlpha[size_t(r.i0) * sw];
+      const float* __restrict r1 = &image_.volumeAlpha[size_t(r.i1) * sw];
       streamRow(plate_.volumeAlpha.data() + o, dw, [&](int x) {
         const Tap& k = tap[x];
-        const float a = kernel::lerp(r0[k.x0], r0[k.x1], k.t), c = kernel::lerp(r1[k.x0], r1[k.x1], k.t);
+        const float a = kernel::lerp(r0[k.i0], r0[k.i1], k.t), c = kernel::lerp(r1[k.i0], r1[k.i1], k.t);
         return kernel::lerp(a, c, r.t);
       });
     }

@@ -49,6 +49,12 @@ class BandedUpscale {
   /// thread count).
   double finish();
 
+  /// A bilinear tap along one axis: the two source texels and the weight of the second.
+  struct Tap {
+    int i0, i1;
+    float t;
+  };
+
   int bands() const { return int(bands_.size()); }
   /// The bands that ran before finish() (for tests and timings).
   int bandsRunEarly() const { return early_; }
@@ -65,10 +71,6 @@ class BandedUpscale {
   Plate& plate_;
   int tile_, tilesX_;
   std::vector<Band> bands_;
-  struct Tap {
-    int x0, x1;
-    float t;
-  };
   std::vector<Tap> taps_;       ///< per output column: the bilinear source columns and weight
   std::vector<int> nearestX_;  ///< per output column: the nearest source column
   std::unique_ptr<std::atomic<int>[]> rowTiles_;   ///< tiles done per tile row
