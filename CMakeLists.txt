@@ -19,6 +19,12 @@ if(CLOUDS_SANITIZE)
   # no recovery, so that any report fails its test.
   add_compile_options(-fsanitize=${CLOUDS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=${CLOUDS_SANITIZE})
+  # One register per varying value (kernel/lanes_pumped.h) and no forced inlining in the
+  # kernels: instrumented, the four-register AVX2 unit alone compiles for 12 minutes, and
+  # the forced inlining doubles the library's build. The pumped lanes read and write exactly
+  # the addresses of one register's lanes, and the Release suite checks their bits.
+  add_compile_definitions(CLOUDS_SSE4_REGISTERS=1 CLOUDS_AVX2_REGISTERS=1 CLOUDS_AVX512_REGISTERS=1
+                          CLOUDS_NO_FORCED_INLINE)
 endif()
 
 include(cmake/Dependencies.cmake)

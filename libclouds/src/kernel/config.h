@@ -13,7 +13,9 @@
 // Forced inlining for the wide builds only (lanes_simd.h defines it before this header):
 // there GCC would call sample2D and sampleWeather out of line and pass their channels through
 // the stack, which costs the AVX-512 plate 1-1.5 % each; the scalar reference is 4 % faster
-// with GCC's own choice.
+// with GCC's own choice. The small helpers (gpu_math.h, the lane vocabulary, the lighting
+// terms, wrapIndex) are forced too: for pumped lanes (lanes_pumped.h), whose values are two
+// or four registers, GCC's limits leave them out of line and the AVX2 plate 1.8x slower.
 #ifndef CLOUDS_WIDE_INLINE
 #define CLOUDS_WIDE_INLINE inline
 #endif

@@ -17,7 +17,7 @@ struct Weather {
 
 /// saturate((|p - PlanetCenter| - (R + start)) / thickness)
 template <class L>
-inline typename L::F heightFraction(const ShaderUniforms& u, const Vec3<typename L::F>& p) {
+CLOUDS_WIDE_INLINE typename L::F heightFraction(const ShaderUniforms& u, const Vec3<typename L::F>& p) {
   return saturate((distance(p, u.planetCenter) - (u.sphereSize + u.cloudHeightMin)) / u.thickness);
 }
 
@@ -37,8 +37,8 @@ CLOUDS_WIDE_INLINE Weather<typename L::F> sampleWeather(const ShaderUniforms& u,
 /// exact at the texels), so saturate(m / 255 - Coverage) bounds W.r, with the same
 /// operations; render/plan.cpp evaluates that per cell, and the cell holds the verdict.
 template <class L>
-inline typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& tx, const CoverageGridView& g,
-                                 const Vec3<typename L::F>& p) {
+CLOUDS_WIDE_INLINE typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& tx,
+                                             const CoverageGridView& g, const Vec3<typename L::F>& p) {
   using F = typename L::F;
   const Texture2DView& t = tx.weather;
   F x = ((p.x + u.coverageWindOffset.x) * u.weatherScale) * float(t.width) - 0.5f;
@@ -51,7 +51,7 @@ inline typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& 
 /// The cloud-type height profile at h: lerp(lerp(low, med, 2*type), high, saturate(2*(type-0.5)))
 /// sampled as smoothstep(g.x, g.y, h) - smoothstep(g.z, g.w, h). 2*type is NOT clamped (quirk).
 template <class F>
-inline F cloudTypeGradient(const ShaderUniforms& u, F type, F h) {
+CLOUDS_WIDE_INLINE F cloudTypeGradient(const ShaderUniforms& u, F type, F h) {
   F t1 = type * 2.f;
   F t2 = saturate((type - 0.5f) * 2.f);
   auto grad = [&](float lo, float me, float hi) { return lerp(lerp(F(lo), F(me), t1), F(hi), t2); };
@@ -85,7 +85,7 @@ inline DensityBound densityBound(const ShaderUniforms& u) {
 /// The largest shape term times the cloud-type gradient can give (DensityBound): the
 /// bound's high end for a gradient >= 0, its low end for a negative one.
 template <class F>
-inline F shapeTermMost(const DensityBound& bound, F gradient) {
+CLOUDS_WIDE_INLINE F shapeTermMost(const DensityBound& bound, F gradient) {
   return select(gradient >= F(0.f), gradient * bound.high, gradient * bound.low);
 }
 

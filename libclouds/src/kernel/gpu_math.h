@@ -14,44 +14,44 @@ CLOUDS_KERNEL_BEGIN
 
 /// IEEE maxNum: the larger operand, or the non-NaN one.
 template <class F>
-inline F gmax(F a, F b) {
+CLOUDS_WIDE_INLINE F gmax(F a, F b) {
   return select(isNaN(a), b, select(isNaN(b), a, select(a > b, a, b)));
 }
 /// IEEE minNum: the smaller operand, or the non-NaN one.
 template <class F>
-inline F gmin(F a, F b) {
+CLOUDS_WIDE_INLINE F gmin(F a, F b) {
   return select(isNaN(a), b, select(isNaN(b), a, select(a < b, a, b)));
 }
 /// maxNum(x, c) and minNum(x, c) for a uniform c, and clamp(x, lo, hi) = minNum(maxNum(x, lo),
 /// hi): the same values as gmax/gmin, in the form a SIMD build does with one vector max or
 /// min (lanes_simd.h overloads these three and saturate; a lane's NaN takes the bound).
 template <class F>
-inline F maxL(F x, float c) { return gmax(x, F(c)); }
+CLOUDS_WIDE_INLINE F maxL(F x, float c) { return gmax(x, F(c)); }
 template <class F>
-inline F minL(F x, float c) { return gmin(x, F(c)); }
+CLOUDS_WIDE_INLINE F minL(F x, float c) { return gmin(x, F(c)); }
 template <class F>
-inline F clampL(F x, float lo, float hi) { return minL(maxL(x, lo), hi); }
+CLOUDS_WIDE_INLINE F clampL(F x, float lo, float hi) { return minL(maxL(x, lo), hi); }
 /// clamp(x, 0, 1) with saturate(NaN) = 0.
 template <class F>
-inline F saturate(F x) {
+CLOUDS_WIDE_INLINE F saturate(F x) {
   F zero(0.f), one(1.f);
   return select(x > zero, select(x < one, x, one), zero);
 }
 /// a + (b - a) t, the spec's lerp.
 template <class F, class T>
-inline F lerp(F a, F b, T t) { return a + (b - a) * t; }
+CLOUDS_WIDE_INLINE F lerp(F a, F b, T t) { return a + (b - a) * t; }
 /// c + (v-a)/(b-a)*(d-c), no clamping (GPU Pro 7).
 template <class F, class A, class B>
-inline F remap(F v, A a, B b, float c, float d) {
+CLOUDS_WIDE_INLINE F remap(F v, A a, B b, float c, float d) {
   return c + (v - a) / (b - a) * (d - c);
 }
 template <class F, class A, class B>
-inline F smoothstep(A e0, B e1, F x) {
+CLOUDS_WIDE_INLINE F smoothstep(A e0, B e1, F x) {
   F t = saturate((x - e0) / (e1 - e0));
   return t * t * (3.f - 2.f * t);
 }
 template <class F>
-inline F frac(F x) { return x - floorL(x); }
+CLOUDS_WIDE_INLINE F frac(F x) { return x - floorL(x); }
 
 /// 2^n for integer-valued n in [-252, 254], as the product of two exact powers of two.
 inline float pow2i(float n) {
@@ -98,7 +98,7 @@ inline void frexpL(float x, float& m, float& e) {
 // split in two factors so that n down to -252 still produces (flushed) results.
 /// 2^f for f in [-0.5, 0.5]: exp2's polynomial.
 template <class F>
-inline F exp2Poly(F f) {
+CLOUDS_WIDE_INLINE F exp2Poly(F f) {
   const float ln2 = 0.693147180559945309f;
   F t = f * ln2;
   // Horner form of sum t^k/k!, k = 0..7
@@ -113,7 +113,7 @@ inline F exp2Poly(F f) {
   return p;
 }
 template <class F>
-inline F exp2L(F x) {
+CLOUDS_WIDE_INLINE F exp2L(F x) {
   x = clampL(x, -252.f, 254.f);  // NaN -> -252 -> 0; GPU exp2(NaN) is NaN, see callers
   F n = floorL(x + 0.5f);
   return exp2Poly(x - n) * pow2i(n);
@@ -122,7 +122,7 @@ inline F exp2L(F x) {
 // exp: n = round(x log2 e), r = x - n ln2 with ln2 split in two (Cody-Waite, the first
 // part has few enough bits that n*C1 is exact), e^r by a degree-7 Taylor polynomial.
 template <class F>
-inline F expL(F x) {
+CLOUDS_WIDE_INLINE F expL(F x) {
   F xc = clampL(x, -104.f, 88.8f);
   F n = floorL(xc * 1.44269504088896341f + 0.5f);
   const float C1 = 0.693359375f, C2 = -2.12194440e-4f;
@@ -142,7 +142,7 @@ inline F expL(F x) {
 
 /// e^x - 1, exact as x -> 0: a degree-8 Taylor polynomial for |x| < 0.35, expL(x) - 1 beyond.
 template <class F>
-inline F expm1L(F x) {
+CLOUDS_WIDE_INLINE F expm1L(F x) {
   F p = F(1.f / 40320.f);
   p = p * x + (1.f / 5040.f);
   p = p * x + (1.f / 720.f);
@@ -158,7 +158,7 @@ inline F expm1L(F x) {
 // log2 for x > 0: x = m 2^e with m in [sqrt(1/2), sqrt(2)); log2(m) from the series of
 // atanh: ln m = 2 (s + s^3/3 + s^5/5 + ...), s = (m-1)/(m+1), |s| < 0.1716.
 template <class F>
-inline F log2Core(F x) {  // x positive and normal
+CLOUDS_WIDE_INLINE F log2Core(F x) {  // x positive and normal
   F m, e;
   frexpL(x, m, e);
   F s = (m - 1.f) / (m + 1.f);
@@ -174,7 +174,7 @@ inline F log2Core(F x) {  // x positive and normal
   return e + s * p * twoOverLn2;
 }
 template <class F>
-inline F log2L(F x) {
+CLOUDS_WIDE_INLINE F log2L(F x) {
   F r = log2Core(x);
   r = select(x == F(0.f), F(-INFINITY), r);
   r = select((x < F(0.f)) | isNaN(x), F(NAN), r);
@@ -184,7 +184,7 @@ inline F log2L(F x) {
 
 /// x^y for the shader's pow with a uniform exponent y > 0: 0 for x = 0, NaN for x < 0.
 template <class F>
-inline F powL(F x, float y) {
+CLOUDS_WIDE_INLINE F powL(F x, float y) {
   if (y == 1.5f) return x * sqrtL(x);  // exact to 1 ulp and cheaper; sqrt(-x) is NaN as pow
   F r = exp2L(log2L(x) * y);
   r = select(x == F(0.f), F(0.f), r);
@@ -195,7 +195,7 @@ inline F powL(F x, float y) {
 /// (zero, negative, NaN or infinite x; exp2's clamp and underflow) can arise: the same
 /// operations without them (about twenty fewer vector operations), so the same bits.
 template <class F>
-inline F powInRange(F x, float y) {
+CLOUDS_WIDE_INLINE F powInRange(F x, float y) {
   if (y == 1.5f) return x * sqrtL(x);
   F t = log2Core(x) * y;
   F n = floorL(t + 0.5f);
@@ -204,38 +204,38 @@ inline F powInRange(F x, float y) {
 
 // ---- small vectors -----------------------------------------------------------------------
 template <class A, class B>
-inline auto operator+(const Vec3<A>& a, const Vec3<B>& b) {
+CLOUDS_WIDE_INLINE auto operator+(const Vec3<A>& a, const Vec3<B>& b) {
   return Vec3<decltype(a.x + b.x)>{a.x + b.x, a.y + b.y, a.z + b.z};
 }
 template <class A, class B>
-inline auto operator-(const Vec3<A>& a, const Vec3<B>& b) {
+CLOUDS_WIDE_INLINE auto operator-(const Vec3<A>& a, const Vec3<B>& b) {
   return Vec3<decltype(a.x - b.x)>{a.x - b.x, a.y - b.y, a.z - b.z};
 }
 template <class A, class S>
-inline auto operator*(const Vec3<A>& a, const S& s) {
+CLOUDS_WIDE_INLINE auto operator*(const Vec3<A>& a, const S& s) {
   return Vec3<decltype(a.x * s)>{a.x * s, a.y * s, a.z * s};
 }
 template <class T>
-inline T dot(const Vec3<T>& a, const Vec3<T>& b) {
+CLOUDS_WIDE_INLINE T dot(const Vec3<T>& a, const Vec3<T>& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 template <class T>
-inline T length(const Vec3<T>& a) { return sqrtL(dot(a, a)); }
+CLOUDS_WIDE_INLINE T length(const Vec3<T>& a) { return sqrtL(dot(a, a)); }
 template <class A, class B>
-inline auto distance(const Vec3<A>& a, const Vec3<B>& b) {
+CLOUDS_WIDE_INLINE auto distance(const Vec3<A>& a, const Vec3<B>& b) {
   auto d = a - b;
   return sqrtL(dot(d, d));
 }
 template <class M, class T>
-inline Vec3<T> select(M m, const Vec3<T>& a, const Vec3<T>& b) {
+CLOUDS_WIDE_INLINE Vec3<T> select(M m, const Vec3<T>& a, const Vec3<T>& b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
 template <class M, class T>
-inline Vec4<T> select(M m, const Vec4<T>& a, const Vec4<T>& b) {
+CLOUDS_WIDE_INLINE Vec4<T> select(M m, const Vec4<T>& a, const Vec4<T>& b) {
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z), select(m, a.w, b.w)};
 }
 /// Broadcast a uniform vector to lanes.
 template <class F>
-inline Vec3<F> splat3(const Vec3<float>& v) { return {F(v.x), F(v.y), F(v.z)}; }
+CLOUDS_WIDE_INLINE Vec3<F> splat3(const Vec3<float>& v) { return {F(v.x), F(v.y), F(v.z)}; }
 
 CLOUDS_KERNEL_END

@@ -9,20 +9,20 @@
 CLOUDS_KERNEL_BEGIN
 
 template <class F>
-inline F beer(const ShaderUniforms& u, F x) {
+CLOUDS_WIDE_INLINE F beer(const ShaderUniforms& u, F x) {
   F d = -x * u.density;
   return gmax(expL(d), expL(d * 0.5f) * 0.7f);
 }
 
 /// Henyey-Greenstein with the original's constant: (1-g^2)/(1+g^2-2gc)^1.5 / 4 * 3.1415.
 template <class F>
-inline F henyeyGreenstein(F c, float g) {
+CLOUDS_WIDE_INLINE F henyeyGreenstein(F c, float g) {
   float g2 = g * g;
   return (1.f - g2) / powL(1.f + g2 - 2.f * g * c, 1.5f) / 4.f * 3.1415f;
 }
 
 template <class F>
-inline F powder(F x, F c) {
+CLOUDS_WIDE_INLINE F powder(F x, F c) {
   F p = 1.f - expL(x * -2.f);
   return lerp(F(1.f), p, saturate(c * -0.5f + 0.5f));
 }
@@ -30,19 +30,19 @@ inline F powder(F x, F c) {
 /// The same lobe in the form that stays finite for |g| < 1 (convergent mode): (1-g)(1+g) /
 /// ((1-g)^2 + 2g(1-c))^1.5, with the original's constant.
 template <class F>
-inline F henyeyGreensteinStable(F c, float g) {
+CLOUDS_WIDE_INLINE F henyeyGreensteinStable(F c, float g) {
   return ((1.f - g) * (1.f + g)) / powL(F((1.f - g) * (1.f - g)) + (2.f * g) * (1.f - c), 1.5f) / 4.f * 3.1415f;
 }
 
 /// max of the two lobes, in the mode's form.
 template <class S = DynamicSwitches, class F>
-inline F phaseMax(const ShaderUniforms& u, F c) {
+CLOUDS_WIDE_INLINE F phaseMax(const ShaderUniforms& u, F c) {
   if (S::convergent(u)) return gmax(henyeyGreensteinStable(c, u.gForward), henyeyGreensteinStable(c, u.gBackward));
   return gmax(henyeyGreenstein(c, u.gForward), henyeyGreenstein(c, u.gBackward));
 }
 
 template <class S = DynamicSwitches, class F>
-inline F lightEnergy(const ShaderUniforms& u, F x, F c, F d) {
+CLOUDS_WIDE_INLINE F lightEnergy(const ShaderUniforms& u, F x, F c, F d) {
   F bp = 2.f * beer(u, x) * powder(d, c);
   F hg = phaseMax<S>(u, c) * 0.07f + 0.8f;
   return bp * hg;
@@ -57,7 +57,7 @@ inline float hashSin(float n) {
 
 /// normalize(hash3(p)) per lane (random_unit_sphere cone offsets).
 template <class F>
-inline Vec3<F> hashUnitVector(const Vec3<F>& p) {
+CLOUDS_WIDE_INLINE Vec3<F> hashUnitVector(const Vec3<F>& p) {
   Vec3<F> v{mapLanes(p.x, hashSin), mapLanes(p.y, hashSin), mapLanes(p.z, hashSin)};
   F len = sqrtL(dot(v, v));
   return {v.x / len, v.y / len, v.z / len};
@@ -65,7 +65,7 @@ inline Vec3<F> hashUnitVector(const Vec3<F>& p) {
 
 /// rain(W) = W.b + 1
 template <class F>
-inline F rain(const Weather<F>& W) { return W.precip + 1.f; }
+CLOUDS_WIDE_INLINE F rain(const Weather<F>& W) { return W.precip + 1.f; }
 
 /// lightCone(p, L, c, d, lod): sun energy reaching p, times SunColor. `count` gathers
 /// the density evaluations of the active lanes m.

@@ -21,7 +21,7 @@ inline int mipLevel(const VolumeView& v, float lod) {
 
 /// Texel index of integer-valued float i after the wrap, in [0, n).
 template <class F>
-inline auto wrapIndex(F i, int32_t n, Wrap wrap) {
+CLOUDS_WIDE_INLINE auto wrapIndex(F i, int32_t n, Wrap wrap) {
   const float nf = float(n);
   if ((n & (n - 1)) == 0) {
     // power-of-two size: the wrap is a bit mask of the integer index (two's complement

@@ -50,9 +50,10 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   // the frame mean; s / 1 is s, and skipping the division matters at 6 per pixel
   auto mean = [&](double s) { return job.frames == 1 ? float(s) : float(s / job.frames); };
 
-  // Packets are PW x PH blocks of pixels (4x4 for 16 lanes): neighbours in both directions
-  // march alike, so fewer lanes idle while the slowest ray of the packet finishes.
-  constexpr int PW = W >= 4 ? 4 : W, PH = W / PW;
+  // Packets are PW x PH blocks of pixels (4x4 for 16 lanes, 8x4 for 32): neighbours in both
+  // directions march alike, so fewer lanes idle while the slowest ray of the packet
+  // finishes. (32 lanes as 8x4 rather than 4x8: AVX2 plate 2 % faster on Zen 3.)
+  constexpr int PW = W >= 32 ? 8 : W >= 4 ? 4 : W, PH = W / PW;
   int px[W], py[W];
   bool live[W];
   // each lane's offset in its packet, for the packet's lane mask: a vector compare of
