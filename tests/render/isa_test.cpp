@@ -92,6 +92,21 @@ TEST(IsaParity, BelowInsideAbove) {
   expectSameBitsOnEveryIsa(s, "above");
 }
 
+// With a terrain, each packet's depth rays go to Embree (in chunks of its 16-ray packets
+// where the kernels' packets are wider): the cloud layers must still be the scalar's.
+TEST(IsaParity, TerrainDepth) {
+  Scene s = seedScene();
+  s.terrain = TerrainParams{};
+  Plate ref;
+  expectSameBitsOnEveryIsa(s, "terrain", &ref);
+  // the view must hold terrain in front of some clouds for the test to mean anything
+  const float sky = 100.f * s.camera.far_plane;
+  ASSERT_EQ(ref.depth.size(), ref.cloudDistance.size());
+  size_t ground = 0;
+  for (float d : ref.depth) ground += d < sky;
+  EXPECT_GT(ground, ref.depth.size() / 10);
+}
+
 TEST(IsaParity, EverySwitch) {
   Scene s = seedScene();
   s.clouds.random_unit_sphere = true;

@@ -78,6 +78,40 @@ TEST(TerrainPlate, FlatGroundDepthIsThePlaneDistance) {
     }
 }
 
+TEST(TerrainPlate, DepthQueriesWiderThanEmbreePacketsMatchOneRayAtATime) {
+  // The tile kernel asks for one packet's depths at once, and AVX2's packets (32 lanes) are
+  // wider than Embree's 16-ray packets: every ray must get its own ground distance.
+  Scene s = flatScene(0.02f);
+  s.camera.position = {0.f, 10.f, 0.f};
+  s.camera.rotation_deg = {30.f, 0.f, 0.f};
+  TextureSet t = blobTextures(64, 0);
+  PaddedTextures storage;
+  auto tx = makeShaderTextures(t, storage);
+  const kernel::ShaderUniforms u = kernel::computeUniforms(s);
+  const TerrainPass pass(s, u, tx, Isa::Scalar);
+  constexpr int n = 40;
+  float dx[n], dy[n], dz[n], depth[n];
+  bool needed[n];
+  for (int k = 0; k < n; ++k) {
+    const float a = 0.05f * k, down = 0.2f + 0.01f * k, len = std::sqrt(1.f + down * down);
+    dx[k] = std::sin(a) / len, dy[k] = -down / len, dz[k] = std::cos(a) / len;
+    needed[k] = k % 7 != 3;  // a few lanes need no depth: they keep the sky's
+  }
+  TerrainPass::traceDepth(&pass, n, dx, dy, dz, needed, depth);
+  const float sky = 100.f * s.camera.far_plane;
+  for (int k = 0; k < n; ++k) {
+    if (!needed[k]) {
+      EXPECT_EQ(depth[k], sky) << k;
+      continue;
+    }
+    float one;
+    const bool yes = true;
+    TerrainPass::traceDepth(&pass, 1, &dx[k], &dy[k], &dz[k], &yes, &one);
+    EXPECT_EQ(depth[k], one) << k;
+    EXPECT_NEAR(one, 10.f / -dy[k], 1e-3f * one) << k;  // the flat ground at y = 0
+  }
+}
+
 TEST(TerrainPlate, CloudsAndHighLayerBehindAMountainDoNotAppear) {
   // a 20 km wall across the view 1 km ahead: every ray that meets it does so before the
   // cloud layer and before the high layer
