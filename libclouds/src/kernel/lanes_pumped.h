@@ -13,8 +13,8 @@
 //
 // Dual<B> is generic over B, so Dual<Dual<B>> is four registers. The kernels' helpers are
 // small templates that GCC inlines for one register but would call out of line for two or
-// four (with the values passed through the stack); cmake/KernelFlags.cmake raises its
-// inlining limits for the wide units.
+// four, with the values passed through the stack. The wide units force them inline
+// (CLOUDS_WIDE_INLINE, kernel/config.h).
 #pragma once
 #include <type_traits>
 
