@@ -13,6 +13,7 @@
 #include "render/terrain_pass.h"
 #include "render/seed_scene.h"
 #include "render/texture_views.h"
+#include "render/tile_job.h"
 #include "terrain/terrain.h"
 
 using namespace clouds;
@@ -79,8 +80,9 @@ TEST(TerrainPlate, FlatGroundDepthIsThePlaneDistance) {
 }
 
 TEST(TerrainPlate, DepthQueriesWiderThanEmbreePacketsMatchOneRayAtATime) {
-  // The tile kernel asks for one packet's depths at once, and AVX2's packets (32 lanes) are
-  // wider than Embree's 16-ray packets: every ray must get its own ground distance.
+  // The tile kernel asks for one packet's depths at once, and AVX2's packets (32 lanes, the
+  // widest allowed) are wider than Embree's 16-ray packets: every ray must get its own
+  // ground distance.
   Scene s = flatScene(0.02f);
   s.camera.position = {0.f, 10.f, 0.f};
   s.camera.rotation_deg = {30.f, 0.f, 0.f};
@@ -89,7 +91,7 @@ TEST(TerrainPlate, DepthQueriesWiderThanEmbreePacketsMatchOneRayAtATime) {
   auto tx = makeShaderTextures(t, storage);
   const kernel::ShaderUniforms u = kernel::computeUniforms(s);
   const TerrainPass pass(s, u, tx, Isa::Scalar);
-  constexpr int n = 40;
+  constexpr int n = kMaxPacketRays;
   float dx[n], dy[n], dz[n], depth[n];
   bool needed[n];
   for (int k = 0; k < n; ++k) {

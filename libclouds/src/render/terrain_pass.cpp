@@ -138,23 +138,21 @@ void TerrainPass::traceDepth(const void* selfPtr, int n, const float* dx, const 
   std::fill(depth, depth + n, self.skyDepth_);
   if (!self.terrain_) return;
   const kernel::Vec3<float> o = self.u_.cameraPos;
-  constexpr int P = Terrain::kMaxPacket;
+  // a whole packet at once: Terrain::intersect splits it into Embree's 16-ray packets
+  constexpr int P = kMaxPacketRays;
   float ox[P], oy[P], oz[P], lx[P], ly[P], lz[P], t[P];
   int lane[P];
-  // packets of up to P rays (the tile kernel's packets may be wider than Embree's 16)
-  for (int k0 = 0; k0 < n; k0 += P) {
-    int live = 0;  // the needed rays that may hit, packed (the rest pass over the horizon: sky)
-    for (int k = k0; k < std::min(n, k0 + P); ++k) {
-      if (!needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k])) continue;
-      ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
-      lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];
-      lane[live++] = k;
-    }
-    if (live == 0) continue;
-    self.terrain_->intersect(live, ox, oy, oz, lx, ly, lz, t, nullptr, nullptr, nullptr);
-    for (int k = 0; k < live; ++k)
-      if (std::isfinite(t[k])) depth[lane[k]] = t[k];
+  int live = 0;  // the needed rays that may hit, packed (the rest pass over the horizon: sky)
+  for (int k = 0; k < n; ++k) {
+    if (!needed[k] || self.cull_.surelyMisses(dx[k], dy[k], dz[k])) continue;
+    ox[live] = o.x, oy[live] = o.y, oz[live] = o.z;
+    lx[live] = dx[k], ly[live] = dy[k], lz[live] = dz[k];
+    lane[live++] = k;
   }
+  if (live == 0) return;
+  self.terrain_->intersect(live, ox, oy, oz, lx, ly, lz, t, nullptr, nullptr, nullptr);
+  for (int k = 0; k < live; ++k)
+    if (std::isfinite(t[k])) depth[lane[k]] = t[k];
 }
 
 void TerrainPass::compose(const Scene& scene, Plate& plate) const {

@@ -7,9 +7,12 @@
 
 namespace clouds {
 
-/// Depth of n primary rays from the camera (directions as arrays), written to depth[]:
-/// the distance to the first opaque surface, 100 * far_plane where there is none. Lanes
-/// with needed[k] false may get any value (their march result does not depend on it).
+/// The most rays a tile kernel's packet holds (render/tile_kernel.h asserts its width).
+inline constexpr int kMaxPacketRays = 32;
+
+/// Depth of n <= kMaxPacketRays primary rays from the camera (directions as arrays), written
+/// to depth[]: the distance to the first opaque surface, 100 * far_plane where there is none.
+/// Lanes with needed[k] false may get any value (their march result does not depend on it).
 using DepthFunction = void (*)(const void* context, int n, const float* dx, const float* dy, const float* dz,
                                const bool* needed, float* depth);
 

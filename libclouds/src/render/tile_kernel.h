@@ -31,6 +31,7 @@ template <class L, class S>
 void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
   using F = typename L::F;
   constexpr int W = L::width;
+  static_assert(W <= kMaxPacketRays, "a packet's depth rays must fit the depth function's arrays");
   FlushDenormals ftz;
   const ShaderUniforms& u = *job.uniforms;
   const ShaderTextures& tx = *job.textures;
