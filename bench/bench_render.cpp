@@ -399,6 +399,13 @@ void registerAll() {
   // view without terrain: the difference is what the terrain costs.
   registerPlate("BM_Terrain/isa:auto/ds:2", {Isa::Auto, 0, 2, 1920, 1080, 2}, Extra::None, 3);
   registerPlate("BM_TerrainView/no-terrain/ds:2", {Isa::Auto, 0, 2, 1920, 1080, 1}, Extra::None, 3);
+  // The terrain plate as a frame of a sequence: into one reused Plate, whose cache keeps the
+  // heights and BVH (PlateCache); the camera's horizon cull and the shadow map stay per plate.
+  {
+    Case c{Isa::Auto, 0, 2, 1920, 1080, 2};
+    c.sequence = true;
+    registerPlate("BM_TerrainSequence/isa:auto/ds:2", c, Extra::None, 3);
+  }
   // 2. Threads: one thread (the reference of thread_scaling), then all cores.
   registerPlate("BM_Threads/threads:1", {Isa::Auto, 1, 2}, Extra::None, 3, &gOneThreadDs2);
   registerPlate("BM_Threads/threads:0", {Isa::Auto, 0, 2}, Extra::ThreadScaling, 3);
@@ -474,6 +481,9 @@ void printReport(std::FILE* out) {
     if (const Result* v = find("BM_TerrainView/no-terrain/ds:2"))
       std::fprintf(out, "   the same view without terrain: %.3f s (the terrain adds %.3f s, %.0f%%)\n", v->seconds,
                   t->seconds - v->seconds, 100 * (t->seconds - v->seconds) / t->seconds);
+    if (const Result* q = find("BM_TerrainSequence/isa:auto/ds:2"))
+      std::fprintf(out, "   as a frame of a sequence (terrain kept in the plate): %.3f s, heightfield + BVH %.3f s\n",
+                  q->seconds, q->timings.terrainBuild);
   }
 
   std::fprintf(out, "\n== memory (VmHWM of each case, reset to the RSS at its start; MiB)\n");

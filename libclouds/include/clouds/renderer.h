@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct RenderOptions {
 struct RenderTimings {
   double setup = 0;           ///< uniforms, the kernels' texture layouts, the march plan (serial)
   double terrainBuild = 0;    ///< heightfield (file or procedural) and its Embree BVH
+  /// The plate's terrain (heights and BVH) was the one its previous render built (PlateCache):
+  /// terrainBuild is then only the check.
+  bool terrainReused = false;
   double cloudShadowMap = 0;  ///< the terrain's cloud-shadow map
   double clouds = 0;          ///< the cloud image's tiles (with a terrain, their depth rays included)
   /// Of `clouds`, the tile loop alone (the rest waits for the plate's buffers). The tiles'
@@ -52,6 +56,33 @@ struct RenderTimings {
   /// the calls, so a machine shared with other work overstates it).
   double traceCpu = 0;
   int64_t rays = 0;  ///< rays those queries traced
+};
+
+namespace detail {
+struct CachedTerrain;
+}
+
+/// What a Plate keeps from one render for the next render into it: the scene's terrain (its
+/// heights and Embree BVH, about 35 MiB for the default procedural terrain), which depends only
+/// on the scene's `terrain` object and its heightmap file, not on the camera, sun or clouds. A
+/// sequence of plates over one terrain so builds it once; a scene with another terrain (or a
+/// changed heightmap file) builds anew, one without a terrain releases it. The bits do not
+/// depend on it. Opaque; a copy of a Plate starts with an empty cache.
+class PlateCache {
+ public:
+  PlateCache() = default;
+  PlateCache(const PlateCache&) noexcept {}
+  PlateCache& operator=(const PlateCache&) noexcept {
+    terrain.reset();
+    return *this;
+  }
+  PlateCache(PlateCache&&) noexcept = default;
+  PlateCache& operator=(PlateCache&&) noexcept = default;
+  /// Release what it holds.
+  void clear() { terrain.reset(); }
+  bool holdsTerrain() const { return terrain != nullptr; }
+
+  std::shared_ptr<detail::CachedTerrain> terrain;  ///< (the renderer's)
 };
 
 /// A rendered plate at the scene's full resolution; every array is row-major, row 0 = TOP.
@@ -70,6 +101,7 @@ struct Plate {
   double densitySamples = 0;         ///< total density evaluations of the render
   std::string kernel;                ///< the tile kernel that ran, e.g. "avx512, original switches"
   RenderTimings timings;
+  PlateCache cache;                  ///< for the next render into this plate
 };
 
 /// Render the scene's cloud plate (SHADER.md sections 3-7) with the given textures.
@@ -77,9 +109,10 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
 
 /// The same, into `plate`, reusing its buffers: a sequence of plates (an animation, a run of
 /// GPU frames to check) rendered into one Plate allocates and first-touches its ~58 MiB of
-/// 1080p layers once rather than per plate. Every field is overwritten and the bits are those
-/// of a fresh plate; the layers a scene does not produce (the terrain's, without a terrain)
-/// are emptied. If it throws, the plate's contents are unspecified.
+/// 1080p layers once rather than per plate, and builds the terrain once while the scene's
+/// terrain stays the same (PlateCache). Every field but the cache is overwritten and the bits
+/// are those of a fresh plate; the layers a scene does not produce (the terrain's, without a
+/// terrain) are emptied. If it throws, the plate's contents are unspecified.
 void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, const RenderOptions& options = {});
 
 /// The plate composited over the scene's background (with a terrain: the beauty image),

@@ -103,10 +103,11 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   plate.width = scene.width;
   plate.height = scene.height;
   plate.timings = {};
-  if (!scene.terrain) {  // (a reused plate may hold an earlier terrain plate's layers)
+  if (!scene.terrain) {  // (a reused plate may hold an earlier terrain plate's layers and terrain)
     plate.beauty.clear();
     plate.depth.clear();
     plate.cloudShadow.clear();
+    plate.cache.clear();
   }
   plate.kernel = std::string(isaName(resolveIsa(options.isa))) + (fixed ? ", original switches" : ", general");
   const size_t full = size_t(scene.width) * scene.height;
@@ -121,10 +122,11 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   auto work = [&] {
     auto t = std::chrono::steady_clock::now();
     if (scene.terrain) {
-      terrain = std::make_unique<TerrainPass>(scene, u, tx, options.isa);
+      terrain = std::make_unique<TerrainPass>(scene, u, tx, options.isa, &plate.cache);
       job.depth = &TerrainPass::traceDepth;
       job.depthContext = terrain.get();
       timings.terrainBuild = terrain->buildSeconds();
+      timings.terrainReused = terrain->reused();
       timings.cloudShadowMap = since(t) - timings.terrainBuild;
     }
     // The plate's (zero-filled) vectors are allocated by other tasks while the tiles render

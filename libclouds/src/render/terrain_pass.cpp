@@ -63,18 +63,25 @@ bool frustumPassesOver(const CameraFrame& f, const HorizonCull& cull) {
 }  // namespace
 
 TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
-                         Isa isa)
+                         Isa isa, PlateCache* cache)
     : u_(u), skyDepth_(100.f * u.farPlane) {
   const auto t0 = std::chrono::steady_clock::now();
-  Heightfield heights = makeHeightfield(*scene.terrain, scene.baseDir, "terrain");
+  detail::CachedTerrain* cached = nullptr;
+  if (cache) {
+    cached = &acquireTerrain(*cache, scene, reused_);
+  } else {
+    own_ = makeCachedTerrain(scene, {});
+    cached = own_.get();
+  }
   const float eye[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z};
-  cull_ = HorizonCull(heights, eye);
+  cull_ = HorizonCull(cached->heightfield(), eye);
   // A terrain no ray of the view can reach (the camera looks over it) costs its heights and
   // nothing more: no Embree device or BVH, no shadow map; every ray sees the sky.
   if (!frustumPassesOver(makeCameraFrame(scene.camera, scene.width, scene.height), cull_))
-    terrain_ = Terrain::create(std::move(heights), *scene.terrain);
+    terrain_ = &cached->embree();
   buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!terrain_) return;
+  traceBase_ = terrain_->traceStats();
   // ---- cloud-shadow map over the terrain's footprint ------------------------------------
   const auto lo = terrain_->boundsMin(), hi = terrain_->boundsMax();
   const int n = kShadowMapSize;
@@ -118,7 +125,11 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
 
 TerrainPass::~TerrainPass() = default;
 
-Terrain::TraceStats TerrainPass::traceStats() const { return terrain_ ? terrain_->traceStats() : Terrain::TraceStats{}; }
+Terrain::TraceStats TerrainPass::traceStats() const {
+  if (!terrain_) return {};
+  const Terrain::TraceStats now = terrain_->traceStats();
+  return {now.seconds - traceBase_.seconds, now.rays - traceBase_.rays};
+}
 
 float TerrainPass::cloudShadow(float x, float z) const {
   const int n = shadow_.size;

@@ -7,6 +7,7 @@
 #include "clouds/renderer.h"
 #include "kernel/types.h"
 #include "render/camera.h"
+#include "render/terrain_cache.h"
 #include "terrain/horizon_cull.h"
 #include "terrain/terrain.h"
 
@@ -17,8 +18,10 @@ class TerrainPass {
   /// Builds the Embree terrain of scene.terrain (which must be set) and the cloud-shadow map
   /// (with the ISA's kernel: the map has the same bits for every ISA); neither where the
   /// camera looks over the whole terrain (then only its heights are made, for that test).
+  /// With a cache, the heights and BVH come from it where it holds those of the same terrain
+  /// (render/terrain_cache.h), and it keeps them for the next plate.
   TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, const kernel::ShaderTextures& tx,
-              Isa isa = Isa::Auto);
+              Isa isa = Isa::Auto, PlateCache* cache = nullptr);
   ~TerrainPass();
 
   /// DepthFunction of the tile kernel: terrain hit distance, or 100 * far_plane.
@@ -43,20 +46,25 @@ class TerrainPass {
   };
   const ShadowMap& shadowMap() const { return shadow_; }
   /// The Embree terrain; null where no ray of the view can reach it (see the constructor).
-  const Terrain* terrain() const { return terrain_.get(); }
+  const Terrain* terrain() const { return terrain_; }
 
   /// Wall seconds the constructor spent on the heightfield and its BVH (the rest of it is the shadow map).
   double buildSeconds() const { return buildSeconds_; }
-  /// The terrain's ray-query counters (none where it was not built).
+  /// Whether the heights (and the BVH, where built before) came from the cache.
+  bool reused() const { return reused_; }
+  /// This pass's ray-query counters (none where the terrain was not built).
   Terrain::TraceStats traceStats() const;
 
  private:
   const kernel::ShaderUniforms& u_;
-  std::unique_ptr<Terrain> terrain_;
+  std::unique_ptr<detail::CachedTerrain> own_;  ///< without a cache
+  const Terrain* terrain_ = nullptr;
+  Terrain::TraceStats traceBase_;  ///< the terrain's counters before this pass (a cached one counts on)
   ShadowMap shadow_;
   HorizonCull cull_;  ///< primary rays (all from the camera) that surely pass over the terrain
   float skyDepth_;
   double buildSeconds_ = 0;
+  bool reused_ = false;
 };
 
 }  // namespace clouds

@@ -1,0 +1,57 @@
+// A plate's terrain kept for the next render into it (render/terrain_cache.h).
+#include "render/terrain_cache.h"
+
+#include <chrono>
+#include <filesystem>
+#include <system_error>
+#include <utility>
+
+#include "terrain/terrain_params.h"
+
+namespace clouds {
+
+const Terrain& detail::CachedTerrain::embree() {
+  if (!terrain) {
+    terrain = Terrain::create(std::move(*heights), params);
+    heights.reset();
+  }
+  return *terrain;
+}
+
+std::string terrainCacheKey(const Scene& scene) {
+  const TerrainParams& p = *scene.terrain;
+  std::string key = terrainToJson(p).dump();
+  if (p.heightmap.empty()) return key;  // procedural: the parameters say everything
+  std::filesystem::path file(p.heightmap);
+  if (file.is_relative() && !scene.baseDir.empty()) file = scene.baseDir / file;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return {};
+  const auto time = std::filesystem::last_write_time(file, ec);
+  if (ec) return {};
+  // the absolute path: the same relative name under another working directory is another file
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  if (ec) return {};
+  key += '\n' + absolute.string() + '\n' + std::to_string(size) + ' ' +
+         std::to_string(time.time_since_epoch().count());
+  return key;
+}
+
+std::unique_ptr<detail::CachedTerrain> makeCachedTerrain(const Scene& scene, std::string key) {
+  auto cached = std::make_unique<detail::CachedTerrain>();
+  cached->key = std::move(key);
+  cached->params = *scene.terrain;
+  cached->heights = makeHeightfield(*scene.terrain, scene.baseDir, "terrain");
+  return cached;
+}
+
+detail::CachedTerrain& acquireTerrain(PlateCache& cache, const Scene& scene, bool& reused) {
+  std::string key = terrainCacheKey(scene);
+  reused = cache.terrain && !key.empty() && cache.terrain->key == key;
+  if (reused) return *cache.terrain;
+  cache.terrain.reset();
+  cache.terrain = makeCachedTerrain(scene, std::move(key));
+  return *cache.terrain;
+}
+
+}  // namespace clouds
