@@ -12,7 +12,12 @@ namespace clouds {
 
 const Terrain& detail::CachedTerrain::embree() {
   if (!terrain) {
-    terrain = Terrain::create(std::move(*heights), params);
+    try {
+      terrain = Terrain::create(std::move(*heights), params);
+    } catch (...) {
+      key.clear();  // the heights are gone: never reuse this entry
+      throw;
+    }
     heights.reset();
   }
   return *terrain;
