@@ -120,6 +120,7 @@ TEST(PlateReuse, BuildsTheTerrainOnceWhileTheSceneKeepsIt) {
   EXPECT_TRUE(p.timings.terrainReused);
   const Plate fresh = renderPlate(s, *t);
   EXPECT_FALSE(fresh.timings.terrainReused);
+  EXPECT_FALSE(fresh.cache.holdsTerrain());  // a one-off plate holds no terrain
   ASSERT_GT(fresh.timings.rays, 0);
   expectSamePlate(fresh, p, "reused terrain");  // (rays: this plate's, not the terrain's total)
   // another terrain: built anew

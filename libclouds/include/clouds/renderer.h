@@ -104,7 +104,8 @@ struct Plate {
   PlateCache cache;                  ///< for the next render into this plate
 };
 
-/// Render the scene's cloud plate (SHADER.md sections 3-7) with the given textures.
+/// Render the scene's cloud plate (SHADER.md sections 3-7) with the given textures. The
+/// plate's cache is empty (the terrain is released before it returns).
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options = {});
 
 /// The same, into `plate`, reusing its buffers: a sequence of plates (an animation, a run of

@@ -56,6 +56,7 @@ std::vector<int> tileOrder(const CameraFrame& camera, int width, int height, int
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options) {
   Plate plate;
   renderPlate(scene, textures, plate, options);
+  plate.cache.clear();  // a one-off plate: its terrain's ~35 MiB are not held while it is written
   return plate;
 }
 
