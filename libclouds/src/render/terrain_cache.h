@@ -2,7 +2,7 @@
 //
 // Why: the heights and the Embree BVH depend only on the scene's `terrain` object and its
 // heightmap file, not on the camera, the sun or the clouds; for the default procedural
-// terrain they are about 0.25 s of one core, a fifth of a two-core terrain plate. A sequence
+// terrain they are 0.12-0.15 s of a 0.46-0.65 s two-core 1080p terrain plate. A sequence
 // of plates (an animation, a run of GPU frames to check) rendered into one Plate builds them
 // once. The camera's parts (the horizon cull, whether any ray can reach the terrain) and the
 // cloud-shadow map stay per plate.
