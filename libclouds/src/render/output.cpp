@@ -8,6 +8,7 @@
 #include "clouds/renderer.h"
 #include "render/camera.h"
 #include "render/sky.h"
+#include "scene/scene_path.h"
 
 namespace clouds {
 
@@ -23,9 +24,7 @@ Image8 compositePreview(const Scene& scene, const Plate& plate) {
   Image8 out(w, h, transparent ? 4 : 3);
   ImageF bgImage;
   if (scene.background.kind == BackgroundKind::Image) {
-    std::filesystem::path p(scene.background.image);
-    if (p.is_relative() && !scene.baseDir.empty()) p = scene.baseDir / p;
-    bgImage = readImageF(p);
+    bgImage = readImageF(resolveScenePath(scene.baseDir, scene.background.image));
   }
   const CameraFrame cam = makeCameraFrame(scene.camera, w, h);
   for (int y = 0; y < h; ++y) {

@@ -6,6 +6,7 @@
 #include <system_error>
 #include <utility>
 
+#include "scene/scene_path.h"
 #include "terrain/terrain_params.h"
 
 namespace clouds {
@@ -27,8 +28,8 @@ std::string terrainCacheKey(const Scene& scene) {
   const TerrainParams& p = *scene.terrain;
   std::string key = terrainToJson(p).dump();
   if (p.heightmap.empty()) return key;  // procedural: the parameters say everything
-  std::filesystem::path file(p.heightmap);
-  if (file.is_relative() && !scene.baseDir.empty()) file = scene.baseDir / file;
+  // the file makeHeightfield reads
+  const std::filesystem::path file = resolveScenePath(scene.baseDir, p.heightmap);
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) return {};
@@ -42,20 +43,16 @@ std::string terrainCacheKey(const Scene& scene) {
   return key;
 }
 
-std::unique_ptr<detail::CachedTerrain> makeCachedTerrain(const Scene& scene, std::string key) {
-  auto cached = std::make_unique<detail::CachedTerrain>();
-  cached->key = std::move(key);
-  cached->params = *scene.terrain;
-  cached->heights = makeHeightfield(*scene.terrain, scene.baseDir, "terrain");
-  return cached;
-}
-
 detail::CachedTerrain& acquireTerrain(PlateCache& cache, const Scene& scene, bool& reused) {
   std::string key = terrainCacheKey(scene);
   reused = cache.terrain && !key.empty() && cache.terrain->key == key;
   if (reused) return *cache.terrain;
   cache.terrain.reset();
-  cache.terrain = makeCachedTerrain(scene, std::move(key));
+  auto fresh = std::make_shared<detail::CachedTerrain>();
+  fresh->key = std::move(key);
+  fresh->params = *scene.terrain;
+  fresh->heights = makeHeightfield(*scene.terrain, scene.baseDir, "terrain");
+  cache.terrain = std::move(fresh);
   return *cache.terrain;
 }
 

@@ -7,6 +7,7 @@
 #include "clouds/error.h"
 #include "clouds/image_io.h"
 #include "render/prepared_textures.h"
+#include "scene/scene_path.h"
 
 namespace clouds {
 
@@ -23,10 +24,7 @@ Image8 channelsOf(const Image8& img, int n) {
   return out;
 }
 
-std::filesystem::path resolve(const Scene& s, const std::string& p) {
-  std::filesystem::path path(p);
-  return path.is_relative() && !s.baseDir.empty() ? s.baseDir / path : path;
-}
+std::filesystem::path resolve(const Scene& s, const std::string& p) { return resolveScenePath(s.baseDir, p); }
 
 // ---- the process-wide cache of baked defaults ----------------------------------------------
 std::mutex gCacheMutex;

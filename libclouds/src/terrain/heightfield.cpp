@@ -15,6 +15,7 @@
 
 #include "clouds/error.h"
 #include "clouds/image_io.h"
+#include "scene/scene_path.h"
 
 namespace clouds {
 
@@ -255,8 +256,7 @@ Heightfield proceduralHeightfield(const TerrainParams& p) {
 Heightfield makeHeightfield(const TerrainParams& p, const std::filesystem::path& baseDir, const std::string& keyPath) {
   validateTerrainParams(p, keyPath);
   if (p.heightmap.empty()) return proceduralHeightfield(p);
-  std::filesystem::path file(p.heightmap);
-  if (file.is_relative() && !baseDir.empty()) file = baseDir / file;
+  const std::filesystem::path file = resolveScenePath(baseDir, p.heightmap);
   const std::string key = keyPath + ".heightmap";
   ImageF image;
   try {
