@@ -35,6 +35,14 @@ void expectSamePlate(const Plate& fresh, const Plate& reused, const char* what) 
 
 Scene small(int w, int h) { return test::smallDefaultScene(w, h, 24); }
 
+/// The small default scene looking at the default procedural terrain's hills.
+Scene terrainScene() {
+  Scene s = small(48, 27);
+  s.camera.rotation_deg = {-20.f, 77.9f, 0.f};
+  s.terrain = TerrainParams{};
+  return s;
+}
+
 }  // namespace
 
 TEST(PlateReuse, SameBitsAsAFreshPlateAcrossSizes) {
@@ -72,12 +80,11 @@ TEST(PlateReuse, KeepsItsBuffersForASequenceOfOneSize) {
 }
 
 TEST(PlateReuse, DropsTheTerrainLayersOfAnEarlierPlate) {
-  Scene s = small(48, 27);
-  s.camera.rotation_deg = {-20.f, 77.9f, 0.f};  // the default terrain's hills in view
+  const Scene withTerrain = terrainScene();
+  Scene s = withTerrain;
+  s.terrain.reset();
   auto t = loadTextures(s);
   const Plate bare = renderPlate(s, *t);
-  Scene withTerrain = s;
-  withTerrain.terrain = TerrainParams{};
   const Plate terrain = renderPlate(withTerrain, *t);
   ASSERT_FALSE(terrain.beauty.empty());
   ASSERT_GT(terrain.timings.rays, 0);
@@ -92,18 +99,6 @@ TEST(PlateReuse, DropsTheTerrainLayersOfAnEarlierPlate) {
   renderPlate(withTerrain, *t, p);
   expectSamePlate(terrain, p, "terrain again");
 }
-
-namespace {
-
-/// The small default scene looking at the default procedural terrain's hills.
-Scene terrainScene() {
-  Scene s = small(48, 27);
-  s.camera.rotation_deg = {-20.f, 77.9f, 0.f};
-  s.terrain = TerrainParams{};
-  return s;
-}
-
-}  // namespace
 
 TEST(PlateReuse, BuildsTheTerrainOnceWhileTheSceneKeepsIt) {
   Scene s = terrainScene();

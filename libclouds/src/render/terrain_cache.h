@@ -39,9 +39,6 @@ struct CachedTerrain {
 /// the error).
 std::string terrainCacheKey(const Scene& scene);
 
-/// The heights of scene.terrain (which must be set) with the key of their scene.
-std::unique_ptr<detail::CachedTerrain> makeCachedTerrain(const Scene& scene, std::string key);
-
 /// cache's terrain where it was made for a scene of the same key (`reused` = true), else
 /// the heights made anew; the cache's old terrain is released before they are made, so
 /// that two terrains are never held at once.

@@ -66,13 +66,7 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
                          Isa isa, PlateCache* cache)
     : u_(u), skyDepth_(100.f * u.farPlane) {
   const auto t0 = std::chrono::steady_clock::now();
-  detail::CachedTerrain* cached = nullptr;
-  if (cache) {
-    cached = &acquireTerrain(*cache, scene, reused_);
-  } else {
-    own_ = makeCachedTerrain(scene, {});
-    cached = own_.get();
-  }
+  detail::CachedTerrain* cached = &acquireTerrain(cache ? *cache : own_, scene, reused_);
   const float eye[3] = {u.cameraPos.x, u.cameraPos.y, u.cameraPos.z};
   cull_ = HorizonCull(cached->heightfield(), eye);
   // A terrain no ray of the view can reach (the camera looks over it) costs its heights and

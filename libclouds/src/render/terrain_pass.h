@@ -57,7 +57,7 @@ class TerrainPass {
 
  private:
   const kernel::ShaderUniforms& u_;
-  std::unique_ptr<detail::CachedTerrain> own_;  ///< without a cache
+  PlateCache own_;  ///< the terrain's home where the caller gives no cache
   const Terrain* terrain_ = nullptr;
   Terrain::TraceStats traceBase_;  ///< the terrain's counters before this pass (a cached one counts on)
   ShadowMap shadow_;
