@@ -1,7 +1,6 @@
 // The terrain's part of a plate (issue: terrain through Embree): depth for the march, the
 // cloud-shadow map, and the full-resolution beauty, depth and cloud-shadow images.
 #pragma once
-#include <memory>
 #include <vector>
 
 #include "clouds/renderer.h"
