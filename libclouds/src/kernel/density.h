@@ -36,6 +36,12 @@ CLOUDS_WIDE_INLINE Weather<typename L::F> sampleWeather(const ShaderUniforms& u,
 /// cell's max byte m bounds the bilinear value (each float op of the filter is monotone and
 /// exact at the texels), so saturate(m / 255 - Coverage) bounds W.r, with the same
 /// operations; render/plan.cpp evaluates that per cell, and the cell holds the verdict.
+/// Why the float filter cannot exceed m (texels are the integers 0..255, lerp is
+/// a + (b - a) * t, t in [0, 1]): in the first lerp b - a is exact and rounding is monotone,
+/// so the result lies between a and b. In the second, a + fl(b - a) is within half an ulp of b,
+/// and the one tie that could round past m = b would need m's last mantissa bit set; an integer
+/// of at most 8 bits has it clear. Below m, a half ulp cannot pass the float m. The / 255 and
+/// saturate(x - Coverage) that follow are monotone.
 template <class L>
 CLOUDS_WIDE_INLINE typename L::M surelyEmpty(const ShaderUniforms& u, const ShaderTextures& tx,
                                              const CoverageGridView& g, const Vec3<typename L::F>& p) {
