@@ -13,5 +13,6 @@ for r in 1 2 3; do echo -n "new  "; run probe_new 16 7 avx512 reuse | grep threa
 echo "== curve new"; run probe_new 1,2,4,8,12,16 5 avx512 reuse
 echo "== curve n512"; run probe_n512 1,2,4,8,12,16 5 avx512 reuse | grep threads
 echo "== scalar 16"; run probe_new 16 3 scalar reuse | grep threads
+echo "== terrain"; run probe_new 1,16 3 avx512 terrain
 echo "== calibrate"; run probe_new 1,16 1 avx512 calibrate | grep calibrate
 echo "== done"
