@@ -19,5 +19,5 @@ strip -o .probe/probe_n512 build-probe-r2/bench/scaling_probe
 # not matter.
 ldd build-probe-r1/bench/scaling_probe | awk '/=>/ {print $3} /ld-linux/ {print $1}' |
   while read -r lib; do cp -L "$lib" .probe/lib/; done
-cp bench/device/run_core.sh .probe/
+cp bench/device/run_core.sh bench/device/run_tiny.sh .probe/
 du -sh .probe
