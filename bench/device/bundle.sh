@@ -3,7 +3,7 @@
 # built with AVX-512 at one register per varying value (the default, probe_new) and at two
 # (probe_n512), the loader and the shared libraries it needs from this machine, and
 # run_core.sh. Then, from the device tool: run, carry [".probe"],
-# command "timeout 280 bash .probe/run_core.sh 2>&1".
+# command "timeout 280 bash .probe/run_core.sh 2>&1" (or "run_core.sh tiny", about a minute).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 for regs in 1 2; do
@@ -19,5 +19,5 @@ strip -o .probe/probe_n512 build-probe-r2/bench/scaling_probe
 # not matter.
 ldd build-probe-r1/bench/scaling_probe | awk '/=>/ {print $3} /ld-linux/ {print $1}' |
   while read -r lib; do cp -L "$lib" .probe/lib/; done
-cp bench/device/run_core.sh bench/device/run_tiny.sh .probe/
+cp bench/device/run_core.sh .probe/
 du -sh .probe
