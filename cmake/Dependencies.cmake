@@ -26,6 +26,12 @@ endforeach()
 if(CLOUDS_BUILD_APPS)
   find_package(CLI11 REQUIRED)
 endif()
+# The GLSL port's GL and EGL entry points come through libepoxy (Debian's libepoxy-dev), which
+# loads libGL/libEGL at run time: Mesa's llvmpipe here, a GPU vendor's driver elsewhere.
+if(CLOUDS_BUILD_APPS AND CLOUDS_BUILD_GPU_PORT)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(epoxy REQUIRED IMPORTED_TARGET epoxy)
+endif()
 if(CLOUDS_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
