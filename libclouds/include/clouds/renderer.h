@@ -24,6 +24,32 @@ const char* isaName(Isa isa);
 /// Parse an ISA name; throws clouds::Error on an unknown one.
 Isa parseIsa(const std::string& name);
 
+/// A small, deliberate change of what the shader samples, for measuring where the reference
+/// is fragile (cloudcheck's ensemble, docs/CLOUDCHECK.md): a GPU port's texture filtering
+/// (fixed-point weights) and fast exp/pow move the sampled values by about this much, and
+/// at a pixel where the march takes a discontinuous decision that is enough to flip it.
+/// Each field shifts one uniform (SHADER.md 1.1), so the plate stays a pure function of its
+/// inputs and the exact skips are planned from the shifted uniforms. All zero: the reference.
+struct RenderPerturbation {
+  /// Added to every weather coverage sample, low and high layer (W.r = saturate(r + weather
+  /// - Coverage)): Coverage and CoverageHigh are lowered by it.
+  float weather = 0.f;
+  /// Added to every shape-term sample S: remap(S + shape, lo, hi) = remap(S, lo - shape, hi -
+  /// shape), so LowFreqMin and LowFreqMax are lowered by it.
+  float shape = 0.f;
+  /// Relative change of the detail erosion: HighFreqModifier is scaled by 1 + detail (the
+  /// erosion threshold n * HighFreqModifier moves as an error of the detail sample moves it).
+  float detail = 0.f;
+  /// Metres added to the camera position (the rays' origin; their directions stay).
+  float position[3] = {0.f, 0.f, 0.f};
+
+  /// Every field zero: a render with it is the reference.
+  bool isZero() const {
+    return weather == 0.f && shape == 0.f && detail == 0.f && position[0] == 0.f && position[1] == 0.f &&
+           position[2] == 0.f;
+  }
+};
+
 struct RenderOptions {
   Isa isa = Isa::Auto;    ///< kernel instruction set (the result does not depend on it)
   int threads = 0;        ///< 0: all cores (the result does not depend on it)
@@ -33,6 +59,8 @@ struct RenderOptions {
   /// vectors, slow lighting, debug paths, ... compiled out) when the scene's switches are
   /// those; false: always the general kernel. The result does not depend on it.
   bool fixedSwitches = true;
+  /// Zero (the default): the exact reference, the same bits as a render without it.
+  RenderPerturbation perturbation;
 };
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).

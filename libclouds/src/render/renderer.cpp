@@ -51,6 +51,22 @@ std::vector<int> tileOrder(const CameraFrame& camera, int width, int height, int
   return order;
 }
 
+/// RenderOptions::perturbation applied to the uniforms (clouds/renderer.h says what each
+/// field means). Done before the march plan is made, so that its exact skips (the empty-step
+/// grid, the zero-density bound, the empty high layer) are proven for the shifted uniforms.
+/// A zero perturbation leaves them untouched: the reference's bits.
+void perturbUniforms(const RenderPerturbation& p, kernel::ShaderUniforms& u) {
+  if (p.isZero()) return;
+  u.coverage -= p.weather;
+  u.coverageHigh -= p.weather;
+  u.lowFreqMin -= p.shape;
+  u.lowFreqMax -= p.shape;
+  u.highFreqModifier *= 1.f + p.detail;
+  u.cameraPos.x += p.position[0];
+  u.cameraPos.y += p.position[1];
+  u.cameraPos.z += p.position[2];
+}
+
 }  // namespace
 
 Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOptions& options) {
@@ -63,7 +79,8 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
 void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, const RenderOptions& options) {
   validateScene(scene);
   const auto t0 = std::chrono::steady_clock::now();
-  const kernel::ShaderUniforms u = kernel::computeUniforms(scene);
+  kernel::ShaderUniforms u = kernel::computeUniforms(scene);
+  perturbUniforms(options.perturbation, u);
   const TileKernels kernels = selectTileKernels(options.isa);
   // every parallel part of the render runs in this arena: --threads bounds them all
   std::optional<tbb::task_arena> arena;
