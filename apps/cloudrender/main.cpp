@@ -1,12 +1,16 @@
-// cloudrender: render a cloud plate from a scene file (or the built-in default scene).
+// cloudrender: render a cloud plate from a scene file (or the built-in default scene), and
+// dump the constants a GPU port of the shader takes for it (docs/PORTING.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "clouds/clouds.h"
+#include "clouds/gpu_port.h"
 
 namespace {
 
@@ -40,11 +44,45 @@ void ensureParent(const std::filesystem::path& p, const char* flag) {
   if (std::filesystem::is_directory(p)) throw clouds::Error(std::string(flag) + ": '" + p.string() + "' is a directory");
 }
 
+/// Writes `text` to `path` through a temporary beside it renamed over it, as libclouds'
+/// own writers do, so that a reader never sees half a file and a failed write leaves none.
+void writeTextAtomically(const std::filesystem::path& path, const std::string& text, const char* flag) {
+  namespace fs = std::filesystem;
+  auto fail = [&](const std::string& why) {
+    throw clouds::Error(std::string(flag) + ": cannot write '" + path.string() + "': " + why);
+  };
+  if (path.filename().empty()) fail("not a file path");
+  const fs::path dir = path.parent_path();
+  std::error_code ec;
+  if (!dir.empty()) fs::create_directories(dir, ec);
+  if (!dir.empty() && !fs::is_directory(dir)) fail("cannot create its directory '" + dir.string() + "'");
+  if (fs::is_directory(path, ec)) fail("is a directory");
+  fs::path tmp = path;
+  tmp += ".tmp-" + std::to_string(::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) fail(std::strerror(errno));
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const int writeErrno = errno;
+  // fclose flushes: a full disk shows up here, not in fwrite
+  const bool closed = std::fclose(f) == 0;
+  const int closeErrno = errno;
+  if (!wrote || !closed) {
+    fs::remove(tmp, ec);
+    fail(std::strerror(wrote ? closeErrno : writeErrno));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(tmp, ec);
+    fail("rename of the temporary file failed: " + why);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"cloudrender: render a Nubis-style volumetric cloud plate (libclouds)"};
-  std::string scenePath, outPath, previewPath;
+  std::string scenePath, outPath, previewPath, dumpPath;
   std::optional<int> width, height, steps, frames, downsample;
   std::optional<float> timeS;
   std::optional<uint32_t> seed;
@@ -53,8 +91,13 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
       ->check(CLI::ExistingFile);
-  app.add_option("-o,--output", outPath, "output plate (OpenEXR, premultiplied RGBA + AOV layers)")->required();
-  app.add_option("--preview", previewPath, "also write a PNG of the plate over the scene's background");
+  CLI::Option* output =
+      app.add_option("-o,--output", outPath, "output plate (OpenEXR, premultiplied RGBA + AOV layers); required "
+                                             "unless --dump-uniforms is given");
+  app.add_option("--preview", previewPath, "also write a PNG of the plate over the scene's background")->needs(output);
+  app.add_option("--dump-uniforms", dumpPath,
+                 "write the constants a GPU port takes for this scene (uniform block with std140 offsets, camera, "
+                 "cloud-image size, every frame's jitter; docs/PORTING.md) as JSON; without -o nothing is rendered");
   app.add_option("--width", width, "image width (overrides image.width)")->check(CLI::Range(1, 16384));
   app.add_option("--height", height, "image height (overrides image.height)")->check(CLI::Range(1, 16384));
   app.add_option("--steps", steps, "march steps (overrides clouds.steps; 1..256, up to 4096 in convergent integration)")
@@ -71,12 +114,18 @@ int main(int argc, char** argv) {
   app.add_option("--time", timeS, "time in seconds for the winds (overrides time_s)");
   app.add_option("--seed", seed, "jitter sequence seed (overrides clouds.seed)");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
+  app.footer(
+      "Renders SCENE (or the built-in scene) to -o; with --dump-uniforms as well it first writes the GPU port's\n"
+      "constants of that same scene, flags applied; --dump-uniforms without -o only writes them (no textures are\n"
+      "loaded, nothing is rendered). Any bad input: a message naming the file or key, exit 1, no output file.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  if (outPath.empty() && dumpPath.empty()) return app.exit(CLI::RequiredError("--output (or --dump-uniforms)"));
 
+  bool dumped = false;
   try {
     const auto t0 = std::chrono::steady_clock::now();
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
@@ -94,6 +143,20 @@ int main(int argc, char** argv) {
     if (timeS) scene.time_s = *timeS;
     if (seed) scene.clouds.seed = *seed;
     clouds::validateScene(scene);
+    // The dump is of exactly the scene that would be rendered (the flags applied), and is
+    // written first: it needs no textures, and a bad path fails before a long render.
+    if (!dumpPath.empty()) {
+      writeTextAtomically(dumpPath, clouds::portConstantsJson(scene), "--dump-uniforms");
+      dumped = true;
+      if (outPath.empty()) {
+        const clouds::PortFrame p = clouds::portFrame(scene);
+        std::printf("cloudrender: port constants of %dx%d (clouds %dx%d, %zu uniforms in a %zu-byte std140 block, "
+                    "%d frame%s) -> %s\n",
+                    p.width, p.height, p.cloudWidth, p.cloudHeight, clouds::shaderUniformLayout().size(),
+                    clouds::shaderUniformBlockSize(), p.frames, p.frames == 1 ? "" : "s", dumpPath.c_str());
+        return 0;
+      }
+    }
     ensureParent(outPath, "--output");
     if (!previewPath.empty()) ensureParent(previewPath, "--preview");
 
@@ -139,6 +202,8 @@ int main(int argc, char** argv) {
                   timings.cloudShadowMap, timings.terrainCompose, timings.traceCpu, double(timings.rays) * 1e-6,
                   timings.clouds, timings.upscale);
   } catch (const std::exception& e) {
+    std::error_code ec;
+    if (dumped) std::filesystem::remove(dumpPath, ec);  // all or nothing: no dump of a failed render
     std::fprintf(stderr, "cloudrender: error: %s\n", e.what());
     return 1;
   }

@@ -1,12 +1,17 @@
 // cloudrender on bad input: a clear message naming the file or key, a non-zero exit, and
-// no output file left behind.
+// no output file left behind; and its dump of a GPU port's constants (--dump-uniforms).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
+
+#include "clouds/gpu_port.h"
+#include "clouds/scene.h"
 
 #ifdef CLOUDS_CLOUDRENDER
 
@@ -48,8 +53,18 @@ class CloudrenderCli : public ::testing::Test {
       (void)e;
       ++n;
     }
-    return n == names.size();
+    if (n != names.size()) return false;
+    for (const std::string& name : names)
+      if (!fs::exists(dir / name)) return false;
+    return true;
   }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  static int exitStatus(const ProcessResult& r) { return WIFEXITED(r.status) ? WEXITSTATUS(r.status) : -1; }
   fs::path dir;
 };
 
@@ -108,6 +123,75 @@ TEST_F(CloudrenderCli, BadOptionValue) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("--steps"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "p.exr"));
+}
+
+// The dump is portConstantsJson of exactly the scene that would be rendered: the file with
+// every command-line override applied.
+TEST_F(CloudrenderCli, DumpUniformsIsTheSceneWithItsOverrides) {
+  auto scene = write("s.json", "{\"clouds\": {\"coverage\": 0.6, \"temporal\": false}, \"sun\": {\"elevation_deg\": -10}}");
+  ProcessResult r = run(scene.string() + " --width 64 --height 36 --steps 16 --downsample 4 --frames 3 --seed 7 "
+                        "--time 12.5 --dump-uniforms " + (dir / "u.json").string());
+  ASSERT_EQ(exitStatus(r), 0) << r.output;
+  ASSERT_TRUE(fs::exists(dir / "u.json"));
+  clouds::Scene s = clouds::loadScene(scene);
+  s.width = 64, s.height = 36, s.clouds.steps = 16, s.clouds.downsample = 4;
+  s.clouds.frames = 3, s.clouds.temporal = true, s.clouds.seed = 7, s.time_s = 12.5f;
+  EXPECT_EQ(read(dir / "u.json"), clouds::portConstantsJson(s));
+  // and not the file's scene alone
+  EXPECT_NE(read(dir / "u.json"), clouds::portConstantsJson(clouds::loadScene(scene)));
+}
+
+TEST_F(CloudrenderCli, DumpUniformsWithoutOutputRendersNothing) {
+  // a texture that does not exist: a render would fail on it, the dump needs none
+  auto scene = write("s.json", "{\"textures\": {\"weather\": \"missing-weather.png\"}}");
+  ProcessResult r = run(scene.string() + " --width 32 --height 18 --dump-uniforms " + (dir / "u.json").string());
+  EXPECT_EQ(exitStatus(r), 0) << r.output;
+  EXPECT_TRUE(dirHasOnly({"s.json", "u.json"}));
+  EXPECT_EQ(r.output.find("Mpx/s"), std::string::npos) << r.output;  // no render summary
+  EXPECT_NE(r.output.find("u.json"), std::string::npos) << r.output;
+}
+
+TEST_F(CloudrenderCli, DumpUniformsAndRender) {
+  ProcessResult r = run("--width 32 --height 18 --steps 8 -q -o " + (dir / "p.exr").string() + " --dump-uniforms " +
+                        (dir / "u.json").string());
+  EXPECT_EQ(exitStatus(r), 0) << r.output;
+  EXPECT_TRUE(dirHasOnly({"p.exr", "u.json"}));
+  EXPECT_NE(r.output.find("Mpx/s"), std::string::npos) << r.output;
+  clouds::Scene s = clouds::defaultScene();
+  s.width = 32, s.height = 18, s.clouds.steps = 8;
+  EXPECT_EQ(read(dir / "u.json"), clouds::portConstantsJson(s));
+}
+
+TEST_F(CloudrenderCli, DumpUniformsUnwritablePath) {
+  write("afile", "x");
+  const std::string bad = (dir / "afile" / "u.json").string();
+  ProcessResult r = run("--width 8 --height 8 --dump-uniforms " + bad);
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;
+  EXPECT_TRUE(dirHasOnly({"afile"}));
+  // a directory in the file's place: refused, nothing written into it
+  fs::create_directories(dir / "d");
+  r = run("--width 8 --height 8 --dump-uniforms " + (dir / "d").string());
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "d").string()), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir / "d"));
+  EXPECT_TRUE(dirHasOnly({"afile", "d"}));
+}
+
+TEST_F(CloudrenderCli, FailedRenderLeavesNoDump) {
+  auto scene = write("s.json", "{\"textures\": {\"weather\": \"missing-weather.png\"}}");
+  ProcessResult r = run(scene.string() + " --width 8 --height 8 -o " + (dir / "p.exr").string() + " --dump-uniforms " +
+                        (dir / "u.json").string());
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find("missing-weather.png"), std::string::npos) << r.output;
+  EXPECT_TRUE(dirHasOnly({"s.json"}));
+}
+
+TEST_F(CloudrenderCli, NeedsAnOutputOrADump) {
+  ProcessResult r = run("--width 8 --height 8");
+  EXPECT_NE(exitStatus(r), 0) << r.output;
+  EXPECT_NE(r.output.find("--output"), std::string::npos) << r.output;
+  EXPECT_TRUE(dirHasOnly({}));
 }
 
 #endif
