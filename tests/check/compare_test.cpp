@@ -101,8 +101,12 @@ TEST(Compare, OnePixelChangeIsFoundAndLocated) {
   const CheckPlate ref = cloudPlate(64, 40);
   CheckPlate cand = ref;
   at(cand, 13, 7, 2) += 0.3f;
-  const CheckReport r = comparePlates(ref, cand);
+  CheckOptions pure;
+  pure.warnIsolatedHardFail = false;
+  const CheckReport r = comparePlates(ref, cand, pure);
   EXPECT_EQ(r.verdict, CheckVerdict::Fail);  // 0.3 > --hardfail 0.25
+  // one isolated pixel is all that fails: without the scene's allowance, a warning
+  EXPECT_EQ(comparePlates(ref, cand).verdict, CheckVerdict::Warn);
   EXPECT_EQ(r.channels[2].maxX, 13);
   EXPECT_EQ(r.channels[2].maxY, 7);
   EXPECT_EQ(r.all.maxX, 13);
@@ -201,9 +205,12 @@ TEST(Thresholds, HardFailIgnoresThePercentage) {
   t.hardFail = 0.25;  // equal: not over
   EXPECT_EQ(comparePlates(ref, cand, noFlip(t)).verdict, CheckVerdict::Pass);
   t.hardFail = 0.2499;
-  const CheckReport r = comparePlates(ref, cand, noFlip(t));
+  CheckOptions pure = noFlip(t);
+  pure.warnIsolatedHardFail = false;  // idiff's rule as it is (a lone outlier only warns by default)
+  const CheckReport r = comparePlates(ref, cand, pure);
   EXPECT_EQ(r.verdict, CheckVerdict::Fail);
   EXPECT_NE(r.reason.find("hardfail"), std::string::npos);
+  EXPECT_EQ(comparePlates(ref, cand, noFlip(t)).verdict, CheckVerdict::Warn);
 }
 
 TEST(Thresholds, WarnWarnPercentAndHardWarn) {

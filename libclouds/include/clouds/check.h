@@ -1,12 +1,23 @@
 // libclouds: comparing two plates the way a GPU port is checked against the reference
 // (the library side of `cloudcheck`).
 //
-// Lifecycle: load or render two plates (readCheckPlate, renderCheckPlate), compare them
-// (comparePlates -> CheckReport), then write what the report holds (writeErrorHeatmap,
-// writeFlipHeatmap, writeCheckReportJson). The verdict follows OpenImageIO's idiff: a pixel
-// fails when any channel differs by more than `fail`; the comparison fails when more than
-// `failPercent` % of the pixels fail or any value differs by more than `hardFail`; warn
-// likewise. Every threshold is strict ("more than"), so a difference equal to it passes.
+// Lifecycle: load or render two plates (readCheckPlate, renderCheckPlate, or
+// renderCheckReference / addAllowance for a reference that knows where it is fragile),
+// compare them (comparePlates -> CheckReport), then write what the report holds
+// (writeErrorHeatmap, writeFlipHeatmap, writeCheckReportJson). The verdict follows
+// OpenImageIO's idiff: a pixel fails when any channel differs by more than `fail`; the
+// comparison fails when more than `failPercent` % of the pixels fail or any value differs by
+// more than `hardFail`; warn likewise. Every threshold is strict ("more than"), so a
+// difference equal to it passes.
+//
+// The allowance (docs/CLOUDCHECK.md): the march takes discontinuous decisions (the big-step
+// back-up, the 0.99 early stop, density exactly 0, the coverage threshold), and a one-ulp
+// difference upstream (GPU fixed-point filtering, fast exp/pow) flips one of them at a few
+// isolated pixels of a correct port, by up to the whole range. The reference measures where
+// that can happen by rendering itself under a fixed ensemble of ulp-scale perturbations
+// (RenderPerturbation); a pixel's allowance is how far the ensemble moved it. The idiff rules
+// then judge each pixel's error beyond `factor` times its allowance, and the report says how
+// many pixels that excused and how much of the error lies there.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -16,16 +27,50 @@
 #include <string>
 #include <vector>
 
+#include "clouds/renderer.h"
 #include "clouds/scene.h"
 
 namespace clouds {
 
 /// A plate as cloudcheck compares it: premultiplied RGBA floats, interleaved, row 0 = TOP
 /// (the layout of an EXR plate and of Plate::rgba).
+/// The perturbation ensemble that measures where the reference is fragile: every magnitude
+/// of the method (with AllowanceRules) is here, in one place, to be tuned against real GPU
+/// ports. The members are a fixed list (ensemblePerturbations), so the verdict is reproducible.
+struct EnsembleOptions {
+  int members = 8;           ///< perturbed renders besides the exact one (0: no allowance)
+  float weather = 3e-4f;     ///< RenderPerturbation::weather of a member, before its sign
+  float shape = 3e-4f;       ///< RenderPerturbation::shape
+  float detail = 3e-4f;      ///< RenderPerturbation::detail (relative)
+  float position = 1e-3f;    ///< metres the camera moves along each axis
+  /// The allowance is dilated by a max filter of this radius (pixels): a discontinuity is a
+  /// curve in the image, and a GPU may flip it one pixel beside where the ensemble did.
+  int dilate = 1;
+};
+
+/// How comparePlates uses a reference's allowance.
+struct AllowanceRules {
+  /// A pixel's error e is judged as max(0, e - factor * allowance): the GPU's perturbation
+  /// is not the ensemble's, so it may move a fragile pixel somewhat further.
+  double factor = 1.5;
+  /// When more than this % of pixels are fragile (allowance over --fail) the allowance is
+  /// too broad to vouch for a pass: the verdict is then at least a warning, unless the
+  /// plain rules pass.
+  double maxFragilePercent = 2.0;
+};
+
 struct CheckPlate {
   int width = 0, height = 0;
   std::vector<float> rgba;                 ///< width*height*4
   std::optional<CameraParams> camera;      ///< the camera that made it, when known (horizon rays)
+  /// The scene that made it, when known (a scene reference, or an EXR's libclouds:scene
+  /// header, its relative paths resolved as readCheckPlate says): what addAllowance renders.
+  std::optional<Scene> scene;
+  /// Per pixel (row 0 = top), how far the reference itself moves under its perturbation
+  /// ensemble (renderCheckReference); empty when not measured.
+  std::vector<float> allowance;
+  std::optional<EnsembleOptions> ensemble;  ///< how the allowance was measured
+  std::string allowanceNote;  ///< why there is no allowance, when there is none and that is known
 };
 
 /// idiff-style thresholds on absolute differences of premultiplied gamma-space values.
@@ -48,6 +93,12 @@ struct CheckOptions {
   double pixelsPerDegree = 0.7 * 3840.0 / 0.7 * 3.14159265358979323846 / 180.0;  ///< FLIP's 67 ppd
   int horizonRow = -1;          ///< when no camera is known: the horizon's row (0 = top), -1 none
   double horizonBandDeg = 2.0;  ///< rays within this elevation of the horizon are near-tangent
+  AllowanceRules allowance;     ///< used when the reference carries an allowance
+  /// Without an allowance: when --hardfail is the only rule that fails and every pixel over
+  /// it is isolated (no 8-neighbour over --fail), warn instead of failing, since such a pixel
+  /// may be a flipped decision of the march that only the scene's ensemble could vouch for.
+  /// false: idiff's rules as they are.
+  bool warnIsolatedHardFail = true;
 };
 
 /// Error statistics of one channel (or of all four together).
@@ -89,6 +140,30 @@ struct ErrorLocalisation {
   std::string hint;               ///< one line for a human
 };
 
+/// The reference's fragility and what the verdict made of it (CheckPlate::allowance).
+struct FragilityReport {
+  bool measured = false;          ///< the reference carried an allowance
+  std::string unknown;            ///< without one: what the check cannot know, and why
+  EnsembleOptions ensemble;       ///< how it was measured (when known)
+  AllowanceRules rules;
+  double maxAllowance = 0;
+  size_t fragilePixels = 0;       ///< allowance over --fail
+  double fragilePercent = 0;
+  double fragileEnergy = 0;       ///< share of the error energy sum(e^2) that lies in fragile pixels
+  bool trusted = true;            ///< fragilePercent is within rules.maxFragilePercent
+  size_t explainedOverFail = 0;   ///< pixels over --fail whose excess is not
+  size_t explainedOverWarn = 0;   ///< pixels over --warn whose excess is not
+  /// The idiff rules' inputs, on the excess e - factor * allowance (0 where negative).
+  size_t excessOverWarn = 0, excessOverFail = 0;
+  double percentExcessOverWarn = 0, percentExcessOverFail = 0;
+  double maxExcess = 0;
+  int maxExcessX = -1, maxExcessY = -1;
+  /// Without an allowance: pixels over --hardfail with no 8-neighbour over --fail, and
+  /// whether that made the verdict a warning (CheckOptions::warnIsolatedHardFail).
+  size_t isolatedOverHardFail = 0;
+  bool isolatedWarned = false;
+};
+
 /// Everything comparePlates finds.
 struct CheckReport {
   int width = 0, height = 0;
@@ -105,18 +180,42 @@ struct CheckReport {
   CheckVerdict verdict = CheckVerdict::Pass;
   std::string reason;                    ///< why the verdict, one line
   ErrorLocalisation localisation;
+  FragilityReport fragility;
   std::vector<float> errorMap;           ///< per pixel max channel |difference|, row 0 = top
   std::vector<float> flipMap;            ///< per pixel FLIP, row 0 = top (empty without FLIP)
 };
 
-/// Read the main RGBA layer of an EXR plate (and the camera from its libclouds:scene header,
-/// when there is one). Throws clouds::Error naming the file if it is missing, corrupt or has
-/// no R, G, B and A channels.
+/// Read the main RGBA layer of an EXR plate (and the scene and camera from its
+/// libclouds:scene header, when there is one: relative paths in it are resolved against the
+/// EXR's folder where every such file is found there, else against the working directory).
+/// Throws clouds::Error naming the file if it is missing, corrupt or has no R, G, B and A
+/// channels.
 CheckPlate readCheckPlate(const std::filesystem::path& path);
-/// Render the scene's plate with its textures as the reference (camera included).
+/// Render the scene's plate with its textures as the reference (camera and scene included,
+/// no allowance).
 CheckPlate renderCheckPlate(const Scene& scene);
 
-/// Compare candidate against reference. Throws clouds::Error on a size mismatch or bad thresholds.
+/// The ensemble's members, in order: antithetic pairs (+v, -v) of the sign rows of an 8x8
+/// Hadamard matrix over (weather, shape, detail, position x, y, z), so that every field is
+/// pushed both ways and no two fields' signs always agree; after 16 members the list repeats
+/// at half the magnitudes. The same list on every run.
+std::vector<RenderPerturbation> ensemblePerturbations(const EnsembleOptions& options = {});
+/// The reference as renderCheckPlate renders it, plus its allowance: the exact plate and
+/// options.members perturbed ones, rendered in sequence with one texture set; per pixel the
+/// largest |member - exact| over members and channels (non-finite differences ignored),
+/// dilated by options.dilate.
+CheckPlate renderCheckReference(const Scene& scene, const EnsembleOptions& options = {});
+/// Measure the allowance of a reference read from an EXR (reference.scene, rendered at the
+/// plate's size). The exact render must reproduce the plate's bits, or the allowance would
+/// describe another plate: where it does not (another libclouds version, other textures),
+/// the allowance stays empty and allowanceNote says why. Throws clouds::Error where the scene
+/// cannot be rendered (a texture missing) or the plate has no scene.
+void addAllowance(CheckPlate& reference, const EnsembleOptions& options = {});
+
+/// Compare candidate against reference. Where the reference carries an allowance, the idiff
+/// rules judge each pixel's error beyond options.allowance.factor times it (NaN/inf rules
+/// unchanged); the raw metrics stay those of the plain difference. Throws clouds::Error on a
+/// size mismatch (of the plates or the allowance) or bad thresholds.
 CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candidate, const CheckOptions& options = {});
 
 /// "pass", "warn", "fail".

@@ -11,10 +11,22 @@
 // A value that is not finite in one plate (or differs in bits where both are not finite)
 // counts as an error of 1 in the metrics and as over every threshold in the verdict: a NaN
 // out of a GPU port is always a bug.
+//
+// With the reference's allowance a (check/ensemble.cpp), the idiff rules judge each pixel's
+// excess x = max(0, e - factor * a) instead of its error e (the largest channel
+// difference): a pixel moves that far only where the reference itself moves under ulp-scale
+// perturbations, and everywhere else a = ~0 and x = e. The report says how many pixels that
+// excused and what share of the error energy lies in fragile pixels (a > fail); when that
+// share of pixels is too large to mean "a few discontinuities", the allowance vouches for no
+// pass. Without an allowance, --hardfail failing only on isolated pixels is a warning
+// (CheckOptions::warnIsolatedHardFail): such a pixel is what a flipped decision looks like.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "check/localize.h"
 #include "clouds/check.h"
@@ -90,6 +102,47 @@ struct Accum {
   }
 };
 
+/// What idiff's rules look at: the NaN/inf pixels, the largest judged value, and the shares
+/// of pixels whose judged value is over --fail and --warn.
+struct RuleInputs {
+  size_t nonFinite = 0;
+  double maxValue = 0;
+  double percentOverFail = 0, percentOverWarn = 0;
+};
+
+/// idiff's verdict on `in`; `beyond` qualifies the judged value in the reason ("" for the
+/// plain difference).
+CheckVerdict idiffVerdict(const RuleInputs& in, const CheckThresholds& th, const char* beyond, std::string& reason) {
+  const double maxValue = in.nonFinite ? std::numeric_limits<double>::infinity() : in.maxValue;
+  if (in.nonFinite) {
+    reason = std::to_string(in.nonFinite) + " pixel(s) are NaN or infinite in one plate only";
+    return CheckVerdict::Fail;
+  }
+  if (maxValue > th.hardFail) {
+    reason = fmt("a value differs by %.6g", maxValue) + beyond + fmt(", more than --hardfail %g", th.hardFail);
+    return CheckVerdict::Fail;
+  }
+  if (in.percentOverFail > th.failPercent) {
+    reason = fmt("%.4g%% of pixels differ by more than --fail %g", in.percentOverFail, th.fail) + beyond +
+             fmt(" (allowed: %g%%)", th.failPercent);
+    return CheckVerdict::Fail;
+  }
+  if (maxValue > th.hardWarn) {
+    reason = fmt("a value differs by %.6g", maxValue) + beyond + fmt(", more than --hardwarn %g", th.hardWarn);
+    return CheckVerdict::Warn;
+  }
+  if (in.percentOverWarn > th.warnPercent) {
+    reason = fmt("%.4g%% of pixels differ by more than --warn %g", in.percentOverWarn, th.warn) + beyond +
+             fmt(" (allowed: %g%%)", th.warnPercent);
+    return CheckVerdict::Warn;
+  }
+  reason = fmt("%.4g%% of pixels over --warn %g, %.4g%% over --fail", in.percentOverWarn, th.warn, in.percentOverFail) +
+           fmt(" %g", th.fail) + beyond;
+  return CheckVerdict::Pass;
+}
+
+std::string pixels(size_t n) { return std::to_string(n) + (n == 1 ? " pixel" : " pixels"); }
+
 }  // namespace
 
 const char* verdictName(CheckVerdict v) {
@@ -114,11 +167,34 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
   checkThresholds(options.thresholds);
   const CheckThresholds& th = options.thresholds;
 
+  const bool withAllowance = !reference.allowance.empty();
+  if (withAllowance && reference.allowance.size() != n)
+    throw Error("comparePlates: the reference's allowance has " + std::to_string(reference.allowance.size()) +
+                " values, its plate " + std::to_string(n) + " pixels");
+  for (float a : reference.allowance)
+    if (!(a >= 0.f && std::isfinite(a)))  // a NaN allowance would excuse any error
+      throw Error("comparePlates: the reference's allowance must be finite and >= 0 (got " + fmt("%g", a) + ")");
+  const AllowanceRules& rules = options.allowance;
+  if (!(rules.factor >= 0 && std::isfinite(rules.factor)))
+    throw Error("allowance factor must be finite and >= 0 (got " + fmt("%g", rules.factor) + ")");
+  if (!(rules.maxFragilePercent >= 0 && rules.maxFragilePercent <= 100))
+    throw Error("the fragile-pixel bound must be a percentage in [0, 100] (got " + fmt("%g", rules.maxFragilePercent) +
+                ")");
+
   CheckReport rep;
   rep.width = w;
   rep.height = h;
   rep.thresholds = th;
   rep.errorMap.assign(n, 0.f);
+  FragilityReport& fr = rep.fragility;
+  fr.measured = withAllowance;
+  fr.rules = rules;
+  if (reference.ensemble) fr.ensemble = *reference.ensemble;
+  // per pixel: 1 over --fail (or --hardfail if lower), 2 over --hardfail (raw), for the
+  // isolated-outlier rule
+  std::vector<uint8_t> over(n, 0);
+  const double neighbourLimit = std::min(th.fail, th.hardFail);
+  double energyAll = 0, energyFragile = 0;
 
   // ---- per-channel metrics and the per-pixel error map ----
   Accum ch[4], all;
@@ -143,38 +219,104 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
     rep.nonFinite += bad;
     rep.pixelsOverWarn += bad || pixelMax > th.warn;
     rep.pixelsOverFail += bad || pixelMax > th.fail;
+    over[i] = uint8_t((bad || pixelMax > neighbourLimit ? 1 : 0) | (bad || pixelMax > th.hardFail ? 2 : 0));
     rep.errorMap[i] = float(pixelMax);
+    if (withAllowance) {
+      const double a = reference.allowance[i];
+      const double excess = bad ? std::numeric_limits<double>::infinity() : std::max(0.0, pixelMax - rules.factor * a);
+      const bool fragile = a > th.fail;
+      const double e = bad ? 1.0 : std::min(pixelMax, 1.0);  // as the localisation weighs energy
+      energyAll += e * e;
+      if (fragile) ++fr.fragilePixels, energyFragile += e * e;
+      fr.maxAllowance = std::max(fr.maxAllowance, a);
+      fr.excessOverWarn += excess > th.warn;
+      fr.excessOverFail += excess > th.fail;
+      fr.explainedOverWarn += !bad && pixelMax > th.warn && !(excess > th.warn);
+      fr.explainedOverFail += !bad && pixelMax > th.fail && !(excess > th.fail);
+      if (!bad && excess > fr.maxExcess) fr.maxExcess = excess, fr.maxExcessX = int(i % w), fr.maxExcessY = int(i / w);
+    }
+  }
+  if (withAllowance) {
+    fr.fragilePercent = 100.0 * double(fr.fragilePixels) / double(n);
+    fr.fragileEnergy = energyAll > 0 ? energyFragile / energyAll : 0.0;
+    fr.percentExcessOverWarn = 100.0 * double(fr.excessOverWarn) / double(n);
+    fr.percentExcessOverFail = 100.0 * double(fr.excessOverFail) / double(n);
+    fr.trusted = !(fr.fragilePercent > rules.maxFragilePercent);
   }
   for (int c = 0; c < 4; ++c) rep.channels[c] = ch[c].finish(w);
   rep.all = all.finish(w);
   rep.percentOverWarn = 100.0 * double(rep.pixelsOverWarn) / double(n);
   rep.percentOverFail = 100.0 * double(rep.pixelsOverFail) / double(n);
 
-  // ---- verdict, as idiff decides it ----
-  const double maxAbs = rep.nonFinite ? std::numeric_limits<double>::infinity() : rep.all.maxAbs;
-  if (rep.nonFinite) {
-    rep.verdict = CheckVerdict::Fail;
-    rep.reason = std::to_string(rep.nonFinite) + " pixel(s) are NaN or infinite in one plate only";
-  } else if (maxAbs > th.hardFail) {
-    rep.verdict = CheckVerdict::Fail;
-    rep.reason = fmt("a value differs by %.6g, more than --hardfail %g", maxAbs, th.hardFail);
-  } else if (rep.percentOverFail > th.failPercent) {
-    rep.verdict = CheckVerdict::Fail;
-    rep.reason = fmt("%.4g%% of pixels differ by more than --fail %g (allowed: %g%%)", rep.percentOverFail, th.fail,
-                     th.failPercent);
-  } else if (maxAbs > th.hardWarn) {
-    rep.verdict = CheckVerdict::Warn;
-    rep.reason = fmt("a value differs by %.6g, more than --hardwarn %g", maxAbs, th.hardWarn);
-  } else if (rep.percentOverWarn > th.warnPercent) {
-    rep.verdict = CheckVerdict::Warn;
-    rep.reason = fmt("%.4g%% of pixels differ by more than --warn %g (allowed: %g%%)", rep.percentOverWarn, th.warn,
-                     th.warnPercent);
+  // ---- verdict, as idiff decides it (on the excess, with an allowance) ----
+  RuleInputs raw;
+  raw.nonFinite = rep.nonFinite;
+  raw.maxValue = rep.all.maxAbs;
+  raw.percentOverFail = rep.percentOverFail;
+  raw.percentOverWarn = rep.percentOverWarn;
+  std::string rawReason;
+  const CheckVerdict rawVerdict = idiffVerdict(raw, th, "", rawReason);
+  if (withAllowance) {
+    RuleInputs ex = raw;
+    ex.maxValue = fr.maxExcess;
+    ex.percentOverFail = fr.percentExcessOverFail;
+    ex.percentOverWarn = fr.percentExcessOverWarn;
+    rep.verdict = idiffVerdict(ex, th, " beyond the reference's allowance", rep.reason);
+    if (rep.verdict == CheckVerdict::Pass)
+      rep.reason = rep.all.maxAbs == 0 && !rep.nonFinite ? std::string("the plates are identical")
+                                                         : rep.reason + fmt("; largest difference %.6g", rep.all.maxAbs);
+    auto explained = [](size_t k, const char* threshold) {
+      return "; " + pixels(k) + " over " + threshold + (k == 1 ? " lies" : " lie") +
+             " where the reference itself is fragile";
+    };
+    if (fr.explainedOverFail) rep.reason += explained(fr.explainedOverFail, "--fail");
+    else if (fr.explainedOverWarn) rep.reason += explained(fr.explainedOverWarn, "--warn");
+    // too broad an allowance vouches for no pass (where the plain rules pass, none was needed)
+    if (!fr.trusted && rawVerdict != CheckVerdict::Pass) {
+      const std::string broad = fmt("the reference is fragile at %.3g%% of its pixels, more than %g%%", fr.fragilePercent,
+                                    rules.maxFragilePercent);
+      if (rep.verdict == CheckVerdict::Pass) {
+        rep.verdict = CheckVerdict::Warn;
+        rep.reason = broad + ": its allowance cannot vouch for a pass (without it: " + rawReason + ")";
+      } else {
+        rep.reason += "; " + broad;
+      }
+    }
   } else {
-    rep.verdict = CheckVerdict::Pass;
-    rep.reason = rep.all.maxAbs == 0 ? std::string("the plates are identical")
-                                     : fmt("%.4g%% of pixels over --warn %g, %.4g%% over --fail", rep.percentOverWarn,
-                                           th.warn, rep.percentOverFail) +
-                                           fmt(" %g; largest difference %.6g", th.fail, rep.all.maxAbs);
+    rep.verdict = rawVerdict;
+    rep.reason = rawReason;
+    if (rawVerdict == CheckVerdict::Pass)
+      rep.reason = rep.all.maxAbs == 0 ? std::string("the plates are identical")
+                                       : rawReason + fmt("; largest difference %.6g", rep.all.maxAbs);
+    // the isolated outliers: over --hardfail, no 8-neighbour over --fail (nor over --hardfail,
+    // should that be the lower: an offset over every pixel is no outlier)
+    size_t overHard = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if (!(over[size_t(y) * w + x] & 2)) continue;
+        ++overHard;
+        bool neighbour = false;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if ((dx || dy) && xx >= 0 && yy >= 0 && xx < w && yy < h) neighbour |= (over[size_t(yy) * w + xx] & 1) != 0;
+          }
+        fr.isolatedOverHardFail += !neighbour;
+      }
+    const bool onlyHardFail = !rep.nonFinite && rep.all.maxAbs > th.hardFail && !(rep.percentOverFail > th.failPercent);
+    if (options.warnIsolatedHardFail && onlyHardFail && overHard == fr.isolatedOverHardFail) {
+      fr.isolatedWarned = true;
+      rep.verdict = CheckVerdict::Warn;
+      rep.reason = pixels(overHard) + fmt(" differ by more than --hardfail %g (largest %.6g), each isolated (no ",
+                                           th.hardFail, rep.all.maxAbs) +
+                   "neighbour over --fail): a march decision a one-ulp difference flips looks so, and without the "
+                   "scene's allowance it cannot be told from a bug";
+    }
+    const std::string why = reference.allowanceNote.empty() ? std::string("no scene") : reference.allowanceNote;
+    fr.unknown = "no allowance (" + why + "): where the reference itself is fragile is unknown, so " +
+                 (options.warnIsolatedHardFail
+                      ? "isolated pixels over --hardfail warn instead of failing and every other rule is idiff's"
+                      : "idiff's rules judge every pixel as it is");
   }
 
   // ---- FLIP of what a viewer sees: each plate over the same flat sky ----

@@ -80,6 +80,33 @@ std::string checkReportJson(const CheckReport& r) {
   loc["centroid"] = l.pixels ? json::array({l.centroidX, l.centroidY}) : json(nullptr);
   if (l.uniform) loc["uniform_offset"] = {{"channel", std::string(1, "RGBA"[l.uniformChannel])}, {"mean", l.uniformOffset}};
   j["localisation"] = loc;
+  const FragilityReport& f = r.fragility;
+  json frag = {{"measured", f.measured}};
+  if (f.measured) {
+    const EnsembleOptions& e = f.ensemble;
+    frag["ensemble"] = {{"members", e.members},   {"weather", e.weather},           {"shape", e.shape},
+                        {"detail", e.detail},     {"position_m", e.position},       {"dilate", e.dilate}};
+    frag["factor"] = f.rules.factor;
+    frag["max_allowance"] = f.maxAllowance;
+    frag["fragile_pixels"] = f.fragilePixels;
+    frag["fragile_percent"] = f.fragilePercent;
+    frag["fragile_energy_fraction"] = f.fragileEnergy;
+    frag["max_fragile_percent"] = f.rules.maxFragilePercent;
+    frag["trusted"] = f.trusted;
+    frag["explained_over_warn"] = f.explainedOverWarn;
+    frag["explained_over_fail"] = f.explainedOverFail;
+    frag["excess"] = {{"max", f.maxExcess},
+                      {"max_at", f.maxExcessX >= 0 ? json::array({f.maxExcessX, f.maxExcessY}) : json(nullptr)},
+                      {"over_warn", f.excessOverWarn},
+                      {"over_warn_percent", f.percentExcessOverWarn},
+                      {"over_fail", f.excessOverFail},
+                      {"over_fail_percent", f.percentExcessOverFail}};
+  } else {
+    frag["unknown"] = f.unknown;
+    frag["isolated_over_hardfail"] = f.isolatedOverHardFail;
+    frag["isolated_warned"] = f.isolatedWarned;
+  }
+  j["fragility"] = frag;
   return j.dump(2) + "\n";
 }
 
