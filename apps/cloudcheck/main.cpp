@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -23,7 +25,18 @@ const char* kExitCodes =
     "warns likewise (idiff's rules; every comparison is strict). The defaults suit a GPU cross-check of the\n"
     "exact modes: GPU fixed-point texture filtering alone leaves ~0.06% of pixels more than 0.01 off, so\n"
     "--warn 0.01/--warnpercent 0.25 allows four times that, --fail 0.02/--failpercent 0.5 eight times at\n"
-    "twice the size, and --hardfail 0.25 catches a single grossly wrong pixel (README, section cloudcheck).";
+    "twice the size, and --hardfail 0.25 catches a single grossly wrong pixel (README, section cloudcheck).\n"
+    "\n"
+    "Allowance (docs/CLOUDCHECK.md): a one-ulp difference can flip a discontinuous decision of the march\n"
+    "(big-step back-up, early stop, coverage threshold) and move an isolated pixel of a correct port by up to\n"
+    "the whole range. With a scene (SCENE.json, or a reference EXR whose libclouds:scene header re-renders its\n"
+    "bits) the reference is also rendered under --ensemble N fixed ulp-scale perturbations of its weather,\n"
+    "shape and detail samples and camera position; a pixel's allowance is how far they move it, dilated by\n"
+    "--dilate pixels. The rules above then judge each pixel's error beyond --allowance-factor times its\n"
+    "allowance, and the report gives the fragile pixels (allowance over --fail), their share of the error\n"
+    "energy and how many pixels over --fail they explain; if more than 2% of pixels are fragile the allowance\n"
+    "vouches for no pass. Without a scene, --hardfail on isolated pixels only (no neighbour over --fail) warns\n"
+    "instead of failing. --no-ensemble: idiff's rules alone.";
 
 /// A scene file, told by its extension or by JSON's opening brace (an EXR starts with its magic number).
 bool isSceneFile(const std::string& path) {
@@ -69,6 +82,21 @@ void printReport(const clouds::CheckReport& r) {
     std::printf(" (horizon from %s)\n", l.horizonSource.c_str());
   }
   std::printf("  where: %s\n", l.hint.c_str());
+  const clouds::FragilityReport& f = r.fragility;
+  if (f.measured) {
+    std::printf("  fragile: %.4g%% of pixels (%zu) where the reference's own ensemble (%d members, dilated %d) moves it "
+                "more than --fail (largest %.4g); they hold %.0f%% of the error energy\n",
+                f.fragilePercent, f.fragilePixels, f.ensemble.members, f.ensemble.dilate, f.maxAllowance,
+                100.0 * f.fragileEnergy);
+    std::printf("  beyond %g x allowance: %.4g%% over --warn, %.4g%% over --fail, largest %.6g", f.rules.factor,
+                f.percentExcessOverWarn, f.percentExcessOverFail, f.maxExcess);
+    if (f.maxExcessX >= 0) std::printf(" at (%d, %d)", f.maxExcessX, f.maxExcessY);
+    std::printf("; explained: %zu over --fail, %zu over --warn\n", f.explainedOverFail, f.explainedOverWarn);
+    if (!f.trusted)
+      std::printf("  fragile share over %g%%: the allowance vouches for no pass\n", f.rules.maxFragilePercent);
+  } else {
+    std::printf("  fragility: %s\n", f.unknown.c_str());
+  }
 }
 
 }  // namespace
@@ -79,8 +107,9 @@ int main(int argc, char** argv) {
   std::string referencePath, candidatePath, heatmapPath, flipmapPath, jsonPath;
   std::optional<int> width, height;
   int horizonRow = -1;
-  bool noFlip = false, quiet = false;
+  bool noFlip = false, quiet = false, noEnsemble = false;
   clouds::CheckOptions opt;
+  clouds::EnsembleOptions ensemble;
   clouds::CheckThresholds& t = opt.thresholds;
   app.add_option("reference", referencePath, "reference plate (EXR), or a scene file (JSON) to render it from")
       ->required();
@@ -101,6 +130,18 @@ int main(int argc, char** argv) {
   app.add_option("--horizon-row", horizonRow,
                  "the horizon's row (0 = top) when no camera is known, to locate near-tangent rays")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--ensemble", ensemble.members,
+                 "perturbed renders of the reference that measure where it is fragile (with a scene)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_flag("--no-ensemble", noEnsemble, "no allowance: idiff's rules alone, isolated --hardfail pixels included");
+  app.add_option("--allowance-factor", opt.allowance.factor,
+                 "a pixel is judged by its error beyond this many times its allowance")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--dilate", ensemble.dilate, "max-filter radius of the allowance, pixels")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   app.add_flag("--no-flip", noFlip, "skip FLIP");
   app.add_flag("-q,--quiet", quiet, "print the verdict line only");
   try {
@@ -121,22 +162,47 @@ int main(int argc, char** argv) {
     // the candidate first: a missing or broken file fails before a reference is rendered
     const clouds::CheckPlate candidate = clouds::readCheckPlate(candidatePath);
     clouds::CheckPlate reference;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (noEnsemble) ensemble.members = 0;
     if (isSceneFile(referencePath)) {
       clouds::Scene scene = clouds::loadScene(referencePath);
       if (width) scene.width = *width;
       if (height) scene.height = *height;
-      reference = clouds::renderCheckPlate(scene);
+      if (scene.width != candidate.width || scene.height != candidate.height) {
+        // comparePlates reports the size mismatch; the ensemble's renders would be wasted
+        reference.width = scene.width, reference.height = scene.height;
+      } else {
+        reference = clouds::renderCheckReference(scene, ensemble);
+      }
     } else {
       if (width || height) throw clouds::Error("--width/--height apply to a scene reference only");
       reference = clouds::readCheckPlate(referencePath);
+      const bool sameSize = reference.width == candidate.width && reference.height == candidate.height;
+      if (noEnsemble) {
+        reference.allowanceNote = "the ensemble is off";
+      } else if (!reference.scene) {
+        reference.allowanceNote = "the reference EXR carries no libclouds:scene header";
+      } else if (sameSize) {
+        try {
+          clouds::addAllowance(reference, ensemble);
+        } catch (const clouds::Error& e) {
+          reference.allowanceNote = std::string("the scene in its header cannot be rendered here: ") + e.what();
+        }
+      }
     }
+    const double referenceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    opt.warnIsolatedHardFail = !noEnsemble;
     clouds::CheckReport report = clouds::comparePlates(reference, candidate, opt);
     report.reference = referencePath;
     report.candidate = candidatePath;
     if (!heatmapPath.empty()) clouds::writeErrorHeatmap(heatmapPath, report);
     if (!flipmapPath.empty()) clouds::writeFlipHeatmap(flipmapPath, report);
     if (!jsonPath.empty()) clouds::writeCheckReportJson(jsonPath, report);
-    if (!quiet) printReport(report);
+    if (!quiet) {
+      printReport(report);
+      if (!reference.allowance.empty())
+        std::printf("  reference and its %d perturbed members rendered in %.2f s\n", ensemble.members, referenceSeconds);
+    }
     std::string verdict = clouds::verdictName(report.verdict);
     std::transform(verdict.begin(), verdict.end(), verdict.begin(), [](unsigned char c) { return char(std::toupper(c)); });
     std::printf("%s: %s\n", verdict.c_str(), report.reason.c_str());

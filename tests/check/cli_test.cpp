@@ -16,6 +16,7 @@
 #include "clouds/check.h"
 #include "clouds/image_io.h"
 #include "clouds/renderer.h"
+#include "render/seed_scene.h"
 
 #ifdef CLOUDS_CLOUDCHECK
 
@@ -119,9 +120,15 @@ TEST_F(CloudcheckCli, OffsetFailsWithReportAndMaps) {
 TEST_F(CloudcheckCli, OnePixelIsLocated) {
   const auto a = plate("a.exr", 48, 32), b = plate("b.exr", 48, 32, 0.f, 20, 11);
   const fs::path json = dir / "r.json";
+  // 0.3 > --hardfail, on one isolated pixel: without a scene that warns, with idiff's rules it fails
+  EXPECT_EQ(run(a.string() + " " + b.string() + " -q --no-ensemble").status, 2);
   const Result r = run(a.string() + " " + b.string() + " -q --json " + json.string());
-  EXPECT_EQ(r.status, 2) << r.out << r.err;  // 0.3 > --hardfail
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("isolated"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fragility"]["measured"], false);
+  EXPECT_EQ(j["fragility"]["isolated_warned"], true);
+  EXPECT_NE(j["fragility"]["unknown"].get<std::string>().find("no libclouds:scene header"), std::string::npos);
   EXPECT_EQ(j["all_channels"]["max_at"], nlohmann::json::array({20, 11}));
   EXPECT_EQ(j["all_channels"]["max_channel"], "G");
   EXPECT_EQ(j["localisation"]["pattern"], "isolated");
@@ -197,6 +204,63 @@ TEST_F(CloudcheckCli, MissingCandidateFailsBeforeTheRender) {
   EXPECT_EQ(r.status, 3);
   EXPECT_NE(r.err.find("no-such-frame.exr"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("no-such-weather.png"), std::string::npos) << r.err;
+}
+
+// The allowance end to end: a plate rendered under a small perturbation outside the
+// ensemble's list (what a correct GPU port is) fails idiff's rules on a few flipped pixels
+// and passes with the allowance, from a scene file and from a reference EXR whose header
+// carries the scene.
+TEST_F(CloudcheckCli, EnsembleExcusesFlippedPixelsOnly) {
+  Scene s = test::seedAssetScene(240, 135, 64);
+  for (std::string* t : {&s.textures.weather, &s.textures.detail, &s.textures.curl, &s.textures.blue_noise,
+                         &s.textures.alto})
+    *t = (s.baseDir / *t).string();  // absolute: the scene file and the EXR header work from anywhere
+  s.baseDir.clear();
+  const fs::path scene = dir / "seed.json";
+  std::ofstream(scene) << sceneToJson(s);
+  auto textures = loadTextures(s);
+  RenderOptions gpuLike;
+  gpuLike.perturbation.weather = 2.5e-4f, gpuLike.perturbation.shape = 2e-4f, gpuLike.perturbation.detail = -1e-4f;
+  gpuLike.perturbation.position[1] = -8e-4f;
+  const Plate port = renderPlate(s, *textures, gpuLike);
+  writeLayeredExr(dir / "gpu.exr", port.width, port.height, {{"", {"R", "G", "B", "A"}, port.rgba}});
+  const std::string gpu = (dir / "gpu.exr").string();
+  const fs::path json = dir / "r.json";
+
+  Result r = run(scene.string() + " " + gpu + " --json " + json.string());
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("fragile: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lie where the reference itself is fragile"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("perturbed members rendered in"), std::string::npos) << r.out;
+  auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fragility"]["measured"], true);
+  EXPECT_EQ(j["fragility"]["ensemble"]["members"], 8);
+  EXPECT_EQ(j["fragility"]["factor"], 1.5);
+  EXPECT_GT(j["fragility"]["explained_over_fail"].get<int>(), 0);
+  EXPECT_LT(j["fragility"]["fragile_percent"].get<double>(), 2.0);
+  EXPECT_EQ(j["fragility"]["excess"]["max"], 0.0);
+  EXPECT_GT(j["all_channels"]["max_abs"].get<double>(), 0.25);  // the raw metrics as they are
+
+  // idiff's rules alone fail it: one value is over --hardfail
+  r = run(scene.string() + " " + gpu + " -q --no-ensemble");
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_EQ(run(scene.string() + " " + gpu + " -q --allowance-factor 0").status, 2);
+  EXPECT_EQ(run(scene.string() + " " + gpu + " -q --ensemble 0").status, 3);  // at least one member
+
+  // the reference as an EXR: its header's scene re-renders its bits, so the allowance is measured
+  writePlateExr(dir / "ref.exr", s, renderPlate(s, *textures));
+  r = run((dir / "ref.exr").string() + " " + gpu + " --json " + json.string());
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fragility"]["measured"], true);
+  EXPECT_GT(j["fragility"]["explained_over_fail"].get<int>(), 0);
+
+  // a real bug is not excused: the jitter of another seed
+  Scene bug = s;
+  bug.clouds.seed = 1;
+  const Plate wrong = renderPlate(bug, *textures);
+  writeLayeredExr(dir / "bug.exr", wrong.width, wrong.height, {{"", {"R", "G", "B", "A"}, wrong.rgba}});
+  EXPECT_EQ(run(scene.string() + " " + (dir / "bug.exr").string() + " -q").status, 2);
 }
 
 #endif  // CLOUDS_CLOUDCHECK
