@@ -32,7 +32,7 @@ const char* kExitCodes =
     "the whole range. With a scene (SCENE.json, or a reference EXR whose libclouds:scene header re-renders its\n"
     "bits) the reference is also rendered under --ensemble N fixed ulp-scale perturbations of its weather,\n"
     "shape and detail samples and camera position; a pixel's allowance is how far they move it, dilated by\n"
-    "--dilate pixels. The rules above then judge each pixel's error beyond --allowance-factor times its\n"
+    "--dilate cloud-image pixels. The rules above then judge each pixel's error beyond --allowance-factor x its\n"
     "allowance, and the report gives the fragile pixels (allowance over --fail), their share of the error\n"
     "energy and how many pixels over --fail they explain; if more than 2% of pixels are fragile the allowance\n"
     "vouches for no pass. Without a scene, --hardfail on isolated pixels only (no neighbour over --fail) warns\n"
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
                  "a pixel is judged by its error beyond this many times its allowance")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--dilate", ensemble.dilate, "max-filter radius of the allowance, pixels")
+  app.add_option("--dilate", ensemble.dilate, "max-filter radius of the allowance, cloud-image pixels")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
   app.add_flag("--no-flip", noFlip, "skip FLIP");

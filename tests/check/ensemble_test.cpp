@@ -201,6 +201,31 @@ TEST(Ensemble, AllowanceIsLargeOnlyAtASmallShareOfPixels) {
   EXPECT_GT(sorted.back(), 0.1f);         // and where a decision flips, by a jump
 }
 
+// The dilation is a max filter of the undilated allowance, its radius in cloud-image pixels.
+TEST(Ensemble, AllowanceIsDilatedInCloudImagePixels) {
+  for (int ds : {1, 2}) {
+    Scene s = test::smallDefaultScene(96, 54, 32);
+    s.clouds.downsample = ds;
+    EnsembleOptions o;
+    o.members = 4;
+    o.dilate = 0;
+    const CheckPlate raw = renderCheckReference(s, o);
+    o.dilate = 1;
+    const CheckPlate dilated = renderCheckReference(s, o);
+    ASSERT_EQ(raw.allowance.size(), dilated.allowance.size());
+    size_t grown = 0;
+    for (int y = 0; y < 54; ++y)
+      for (int x = 0; x < 96; ++x) {
+        float m = 0.f;
+        for (int yy = std::max(0, y - ds); yy <= std::min(53, y + ds); ++yy)
+          for (int xx = std::max(0, x - ds); xx <= std::min(95, x + ds); ++xx) m = std::max(m, raw.allowance[yy * 96 + xx]);
+        ASSERT_EQ(dilated.allowance[y * 96 + x], m) << "ds " << ds << " at " << x << ", " << y;
+        grown += m > raw.allowance[y * 96 + x];
+      }
+    EXPECT_GT(grown, 0u) << ds;
+  }
+}
+
 TEST(Ensemble, AnotherSmallPerturbationPassesWithTheAllowance) {
   const CheckPlate& ref = seedReference();
   CheckPlate plain = ref;

@@ -43,8 +43,9 @@ struct EnsembleOptions {
   float shape = 3e-4f;       ///< RenderPerturbation::shape
   float detail = 3e-4f;      ///< RenderPerturbation::detail (relative)
   float position = 1e-3f;    ///< metres the camera moves along each axis
-  /// The allowance is dilated by a max filter of this radius (pixels): a discontinuity is a
-  /// curve in the image, and a GPU may flip it one pixel beside where the ensemble did.
+  /// The allowance is dilated by a max filter of this radius in cloud-image pixels (plate
+  /// pixels times the scene's downsample): a discontinuity is a curve in the image, and a GPU
+  /// may flip it one pixel beside where the ensemble did.
   int dilate = 1;
 };
 
@@ -203,7 +204,7 @@ std::vector<RenderPerturbation> ensemblePerturbations(const EnsembleOptions& opt
 /// The reference as renderCheckPlate renders it, plus its allowance: the exact plate and
 /// options.members perturbed ones, rendered in sequence with one texture set; per pixel the
 /// largest |member - exact| over members and channels (non-finite differences ignored),
-/// dilated by options.dilate.
+/// dilated by options.dilate cloud-image pixels.
 CheckPlate renderCheckReference(const Scene& scene, const EnsembleOptions& options = {});
 /// Measure the allowance of a reference read from an EXR (reference.scene, rendered at the
 /// plate's size). The exact render must reproduce the plate's bits, or the allowance would

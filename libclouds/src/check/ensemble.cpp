@@ -80,7 +80,10 @@ std::vector<float> measure(const Scene& scene, const TextureSet& textures, const
     renderPlate(scene, textures, member, ro);
     accumulate(exact, member.rgba, allowance);
   }
-  dilate(allowance, scene.width, scene.height, options.dilate);
+  // A flip at one cloud-image pixel reaches the plate pixels within `downsample` of its centre
+  // through the bilinear upscale; the port's flip one cloud pixel further lies that much
+  // further: the radius is in cloud-image pixels.
+  dilate(allowance, scene.width, scene.height, options.dilate * std::max(1, scene.clouds.downsample));
   return allowance;
 }
 
