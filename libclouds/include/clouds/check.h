@@ -32,8 +32,6 @@
 
 namespace clouds {
 
-/// A plate as cloudcheck compares it: premultiplied RGBA floats, interleaved, row 0 = TOP
-/// (the layout of an EXR plate and of Plate::rgba).
 /// The perturbation ensemble that measures where the reference is fragile: every magnitude
 /// of the method (with AllowanceRules) is here, in one place, to be tuned against real GPU
 /// ports. The members are a fixed list (ensemblePerturbations), so the verdict is reproducible.
@@ -60,6 +58,8 @@ struct AllowanceRules {
   double maxFragilePercent = 2.0;
 };
 
+/// A plate as cloudcheck compares it: premultiplied RGBA floats, interleaved, row 0 = TOP
+/// (the layout of an EXR plate and of Plate::rgba).
 struct CheckPlate {
   int width = 0, height = 0;
   std::vector<float> rgba;                 ///< width*height*4

@@ -5,6 +5,7 @@
 // rule), a perturbation that small flips it, and the pixel moves by the jump; everywhere else
 // it moves by the perturbation times a smooth derivative, far under any threshold.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -19,7 +20,7 @@ namespace clouds {
 namespace {
 
 /// Sign of row r, column c of the 8x8 Sylvester-Hadamard matrix: (-1)^popcount(r & c).
-float hadamardSign(int r, int c) { return (__builtin_popcount(unsigned(r & c)) & 1) ? -1.f : 1.f; }
+float hadamardSign(int r, int c) { return (std::popcount(unsigned(r & c)) & 1) ? -1.f : 1.f; }
 
 /// The Hadamard rows in the order members use them. Rows {0, 3, 5, 6} first: over those four
 /// the columns of weather, shape and detail (1, 2, 4) are balanced and pairwise orthogonal,
