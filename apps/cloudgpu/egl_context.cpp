@@ -4,6 +4,8 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -45,18 +47,35 @@ EGLContext makeContext(EGLDisplay dpy) {
 
 }  // namespace
 
+std::string eglErrorText() {
+  char b[32];
+  std::snprintf(b, sizeof b, "EGL error 0x%04x", unsigned(eglGetError()));
+  return b;
+}
+
 EglContext::EglContext(int deviceIndex) {
   std::string tried;
+  // CLOUDGPU_EGL_DEBUG=1 prints each attempt (a GPU machine whose driver EGL does not find)
+  const bool debug = std::getenv("CLOUDGPU_EGL_DEBUG") != nullptr;
   auto attempt = [&](EGLDisplay dpy, const std::string& name) {
-    if (dpy == EGL_NO_DISPLAY) return false;
-    EGLint major = 0, minor = 0;
-    if (!eglInitialize(dpy, &major, &minor)) {
-      tried += " " + name + " (no eglInitialize)";
+    if (dpy == EGL_NO_DISPLAY) {
+      tried += " " + name + " (no display: " + eglErrorText() + ")";
+      if (debug) std::fprintf(stderr, "cloudgpu: EGL %s: no display\n", name.c_str());
       return false;
     }
+    EGLint major = 0, minor = 0;
+    if (!eglInitialize(dpy, &major, &minor)) {
+      tried += " " + name + " (no eglInitialize: " + eglErrorText() + ")";
+      if (debug) std::fprintf(stderr, "cloudgpu: EGL %s: eglInitialize failed\n", name.c_str());
+      return false;
+    }
+    if (debug)
+      std::fprintf(stderr, "cloudgpu: EGL %s: EGL %d.%d, vendor %s\n", name.c_str(), major, minor,
+                   eglQueryString(dpy, EGL_VENDOR) ? eglQueryString(dpy, EGL_VENDOR) : "?");
     EGLContext ctx = makeContext(dpy);
     if (ctx == EGL_NO_CONTEXT) {
-      tried += " " + name + " (no OpenGL 4.3 core context)";
+      tried += " " + name + " (no OpenGL 4.3 core context: " + eglErrorText() + ")";
+      if (debug) std::fprintf(stderr, "cloudgpu: EGL %s: no 4.3 core context\n", name.c_str());
       eglTerminate(dpy);
       return false;
     }
@@ -66,12 +85,14 @@ EglContext::EglContext(int deviceIndex) {
     return true;
   };
   const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  if (debug) std::fprintf(stderr, "cloudgpu: EGL client extensions: %s\n", client ? client : "(none)");
   bool done = false;
   if (hasExtension(client, "EGL_EXT_device_enumeration") && hasExtension(client, "EGL_EXT_platform_device")) {
     EGLint n = 0;
     eglQueryDevicesEXT(0, nullptr, &n);
     std::vector<EGLDeviceEXT> devices(size_t(n > 0 ? n : 0));
     if (n > 0) eglQueryDevicesEXT(n, devices.data(), &n);
+    if (debug) std::fprintf(stderr, "cloudgpu: EGL lists %d devices\n", int(n));
     if (deviceIndex >= n) throw clouds::Error("--egl-device " + std::to_string(deviceIndex) + ": EGL lists " + std::to_string(n) + " devices");
     for (EGLint i = 0; i < n && !done; ++i) {
       if (deviceIndex >= 0 && i != deviceIndex) continue;
@@ -80,8 +101,11 @@ EglContext::EglContext(int deviceIndex) {
   } else if (deviceIndex >= 0) {
     throw clouds::Error("--egl-device: this EGL has no device enumeration (EGL_EXT_device_enumeration)");
   }
-  if (!done && deviceIndex < 0 && hasExtension(client, "EGL_MESA_platform_surfaceless"))
-    done = attempt(eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), "surfaceless");
+  // (the EXT entry point: libepoxy resolves EGL 1.5's core eglGetPlatformDisplay only once a
+  // display tells it the version, which no display has done yet here)
+  if (!done && deviceIndex < 0 && hasExtension(client, "EGL_MESA_platform_surfaceless") &&
+      hasExtension(client, "EGL_EXT_platform_base"))
+    done = attempt(eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), "surfaceless");
   if (!done && deviceIndex < 0) done = attempt(eglGetDisplay(EGL_DEFAULT_DISPLAY), "default");
   if (!done)
     throw clouds::Error("no headless OpenGL 4.3 core context through EGL (tried:" + (tried.empty() ? std::string(" no display") : tried) +

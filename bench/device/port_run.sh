@@ -15,10 +15,14 @@ nvidia=/usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader 2>&1 | head -2
 nproc; grep -m1 'model name' /proc/cpuinfo
 export CLOUDS_PORT_SUITE_SCENES=$PWD/scenes
+echo "== EGL"
+CLOUDGPU_EGL_DEBUG=1 run cloudgpu scenes/below.json --width 64 --height 36 -o /tmp/probe.exr || { echo "no GL: stop"; exit 1; }
 for size in 240x135 960x540 1920x1080; do
   echo "== suite $size"
   mkdir -p "$out/$size"
-  CLOUDS_PORT_SUITE_SIZE=$size CLOUDS_PORT_SUITE_OUT="$out/$size" timeout 200 run clouds_tests_gpu \
+  # (timeout runs programs, not shell functions: the loader line is spelled out)
+  CLOUDS_PORT_SUITE_SIZE=$size CLOUDS_PORT_SUITE_OUT="$out/$size" timeout 200 \
+    ./work/lib/ld-linux-x86-64.so.2 --library-path ./work/lib ./work/bin/clouds_tests_gpu \
     --gtest_filter='Scenes/*' 2>&1 | grep -E '^\[ +(OK|FAILED) |Failure|Expected|Which is|: the correct|--bug' | head -60
 done
 echo "== timings, default scene 1920x1080 (ds 2) and 960x540 at downsample 1, 128 steps"
