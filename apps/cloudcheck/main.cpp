@@ -30,13 +30,16 @@ const char* kExitCodes =
     "Allowance (docs/CLOUDCHECK.md): a one-ulp difference can flip a discontinuous decision of the march\n"
     "(big-step back-up, early stop, coverage threshold) and move an isolated pixel of a correct port by up to\n"
     "the whole range. With a scene (SCENE.json, or a reference EXR whose libclouds:scene header re-renders its\n"
-    "bits) the reference is also rendered under --ensemble N fixed ulp-scale perturbations of its weather,\n"
-    "shape and detail samples and camera position; a pixel's allowance is how far they move it, dilated by\n"
+    "bits) the reference is also rendered under --ensemble N fixed perturbations of its weather, shape and\n"
+    "detail samples and camera position, of the size of a GPU's fixed-point filtering error; a pixel's\n"
+    "allowance is how far they move it, dilated by\n"
     "--dilate cloud-image pixels. The rules above then judge each pixel's error beyond --allowance-factor x its\n"
     "allowance, and the report gives the fragile pixels (allowance over --fail), their share of the error\n"
-    "energy and how many pixels over --fail they explain; if more than 2% of pixels are fragile the allowance\n"
-    "vouches for no pass. Without a scene, --hardfail on isolated pixels only (no neighbour over --fail) warns\n"
-    "instead of failing. --no-ensemble: idiff's rules alone.";
+    "energy and how many pixels over --fail they explain; if more than 60% of pixels are fragile the allowance\n"
+    "vouches for no pass. Where the reference is not fragile, a steady offset (the mean signed difference of a\n"
+    "channel) over --biaswarn/--biasfail warns/fails: noise averages out, a wrong constant does not. Without a\n"
+    "scene, --hardfail on isolated pixels only (no neighbour over --fail) warns instead of failing.\n"
+    "--no-ensemble: idiff's rules alone.";
 
 /// A scene file, told by its extension or by JSON's opening brace (an EXR starts with its magic number).
 bool isSceneFile(const std::string& path) {
@@ -92,6 +95,9 @@ void printReport(const clouds::CheckReport& r) {
                 f.percentExcessOverWarn, f.percentExcessOverFail, f.maxExcess);
     if (f.maxExcessX >= 0) std::printf(" at (%d, %d)", f.maxExcessX, f.maxExcessY);
     std::printf("; explained: %zu over --fail, %zu over --warn\n", f.explainedOverFail, f.explainedOverWarn);
+    if (f.steadyBiasChannel >= 0)
+      std::printf("  steady offset where the reference is not fragile (%zu pixels): %+.3g in %c (--biaswarn %g, --biasfail %g)\n",
+                  f.steadyPixels, f.steadyBias, "RGBA"[f.steadyBiasChannel], r.thresholds.biasWarn, r.thresholds.biasFail);
     if (!f.trusted)
       std::printf("  fragile share over %g%%: the allowance vouches for no pass\n", f.rules.maxFragilePercent);
   } else {
@@ -121,6 +127,11 @@ int main(int argc, char** argv) {
   app.add_option("--fail", t.fail, "a pixel fails when any channel differs by more")->capture_default_str();
   app.add_option("--failpercent", t.failPercent, "fail when more than this % of pixels fail")->capture_default_str();
   app.add_option("--hardfail", t.hardFail, "fail when any one value differs by more")->capture_default_str();
+  app.add_option("--biaswarn", t.biasWarn,
+                 "with an allowance: warn when a channel's mean signed difference over the pixels where the reference "
+                 "is not fragile is more")
+      ->capture_default_str();
+  app.add_option("--biasfail", t.biasFail, "with an allowance: fail when that steady offset is more")->capture_default_str();
   app.add_option("--heatmap", heatmapPath, "write a PNG of the per-pixel error (log scale, legend strip)");
   app.add_option("--flipmap", flipmapPath, "write a PNG of the per-pixel FLIP error");
   app.add_option("--json", jsonPath, "write the report as JSON");

@@ -237,8 +237,8 @@ TEST_F(CloudcheckCli, EnsembleExcusesFlippedPixelsOnly) {
   EXPECT_EQ(j["fragility"]["ensemble"]["members"], 8);
   EXPECT_EQ(j["fragility"]["factor"], 1.5);
   EXPECT_GT(j["fragility"]["explained_over_fail"].get<int>(), 0);
-  EXPECT_LT(j["fragility"]["fragile_percent"].get<double>(), 2.0);
-  EXPECT_EQ(j["fragility"]["excess"]["max"], 0.0);
+  EXPECT_LT(j["fragility"]["fragile_percent"].get<double>(), 15.0);
+  EXPECT_LT(j["fragility"]["excess"]["max"].get<double>(), 0.01);  // under --warn: what is left is noise
   EXPECT_GT(j["all_channels"]["max_abs"].get<double>(), 0.25);  // the raw metrics as they are
 
   // idiff's rules alone fail it: one value is over --hardfail

@@ -37,10 +37,16 @@ namespace clouds {
 /// ports. The members are a fixed list (ensemblePerturbations), so the verdict is reproducible.
 struct EnsembleOptions {
   int members = 8;           ///< perturbed renders besides the exact one (0: no allowance)
-  float weather = 3e-4f;     ///< RenderPerturbation::weather of a member, before its sign
-  float shape = 3e-4f;       ///< RenderPerturbation::shape
-  float detail = 3e-4f;      ///< RenderPerturbation::detail (relative)
-  float position = 1e-3f;    ///< metres the camera moves along each axis
+  // The magnitudes are those of a GPU's fixed-point filtering: 8 sub-texel bits put a bilinear
+  // weight up to 1/512 off, which moves a filtered value by up to a 512th of its neighbouring
+  // texels' difference, ~1e-3..3e-3 in the steep parts of the weather and noise textures. At
+  // a tenth of this (3e-4) the ensemble missed most flips of the GLSL port on llvmpipe and on
+  // an H200 (bench/README.md, "GPU port"); at this size every correct-port pixel over --fail
+  // on both lay in the allowance.
+  float weather = 3e-3f;     ///< RenderPerturbation::weather of a member, before its sign
+  float shape = 3e-3f;       ///< RenderPerturbation::shape
+  float detail = 3e-3f;      ///< RenderPerturbation::detail (relative)
+  float position = 1e-2f;    ///< metres the camera moves along each axis
   /// The allowance is dilated by a max filter of this radius in cloud-image pixels (plate
   /// pixels times the scene's downsample): a discontinuity is a curve in the image, and a GPU
   /// may flip it one pixel beside where the ensemble did.
@@ -54,8 +60,10 @@ struct AllowanceRules {
   double factor = 1.5;
   /// When more than this % of pixels are fragile (allowance over --fail) the allowance is
   /// too broad to vouch for a pass: the verdict is then at least a warning, unless the
-  /// plain rules pass.
-  double maxFragilePercent = 2.0;
+  /// plain rules pass. (A view from above the layer, whose rays enter and leave many clouds,
+  /// is fragile at 43-48 % of its pixels; past 60 % more of the plate would be judged through
+  /// the allowance than through the plain thresholds.)
+  double maxFragilePercent = 60.0;
 };
 
 /// A plate as cloudcheck compares it: premultiplied RGBA floats, interleaved, row 0 = TOP
@@ -84,6 +92,13 @@ struct CheckThresholds {
   double fail = 0.02;          ///< a pixel fails when any channel differs by more
   double failPercent = 0.5;    ///< fail when more than this % of pixels fail
   double hardFail = 0.25;      ///< fail when any one value differs by more
+  /// With an allowance only: the steady bias, the largest per-channel mean signed difference
+  /// over the pixels where the reference is not fragile (allowance within --fail). A correct
+  /// port's error there is filtering and rounding noise that averages out (|bias| <= 3e-5 on
+  /// llvmpipe and an H200 over the port suite: warn at 2.5x that, fail at 5x); a wrong
+  /// constant, mip level or light term shifts it coherently even where no pixel is over --warn.
+  double biasWarn = 7.5e-5;    ///< warn when the steady bias is more
+  double biasFail = 1.5e-4;    ///< fail when the steady bias is more
 };
 
 /// What comparePlates does besides the per-channel metrics.
@@ -152,6 +167,11 @@ struct FragilityReport {
   double fragilePercent = 0;
   double fragileEnergy = 0;       ///< share of the error energy sum(e^2) that lies in fragile pixels
   bool trusted = true;            ///< fragilePercent is within rules.maxFragilePercent
+  /// The steady bias (CheckThresholds::biasWarn): the largest per-channel mean signed
+  /// difference over the pixels that are not fragile, its channel, and how many pixels.
+  double steadyBias = 0;
+  int steadyBiasChannel = -1;
+  size_t steadyPixels = 0;
   size_t explainedOverFail = 0;   ///< pixels over --fail whose excess is not
   size_t explainedOverWarn = 0;   ///< pixels over --warn whose excess is not
   /// The idiff rules' inputs, on the excess e - factor * allowance (0 where negative).

@@ -54,6 +54,8 @@ void checkThresholds(const CheckThresholds& t) {
   nonNegative(t.fail, "fail");
   nonNegative(t.hardWarn, "hardwarn");
   nonNegative(t.hardFail, "hardfail");
+  nonNegative(t.biasWarn, "biaswarn");
+  nonNegative(t.biasFail, "biasfail");
   percent(t.warnPercent, "warnpercent");
   percent(t.failPercent, "failpercent");
 }
@@ -195,12 +197,14 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
   std::vector<uint8_t> over(n, 0);
   const double neighbourLimit = std::min(th.fail, th.hardFail);
   double energyAll = 0, energyFragile = 0;
+  double steadySum[4] = {0, 0, 0, 0};  // signed differences where the reference is not fragile
 
   // ---- per-channel metrics and the per-pixel error map ----
   Accum ch[4], all;
   for (size_t i = 0; i < n; ++i) {
     double pixelMax = 0;  // in double, so that thresholds compare the exact float difference
     bool bad = false;
+    double signedDiff[4];
     for (int c = 0; c < 4; ++c) {
       const float r = reference.rgba[i * 4 + c], t = candidate.rgba[i * 4 + c];
       double d;  // signed difference
@@ -211,6 +215,7 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
         d = same ? 0.0 : 1.0;
         bad |= !same;
       }
+      signedDiff[c] = d;
       const double rv = std::isfinite(r) ? r : 0.0;
       ch[c].add(d, rv, i, c);
       all.add(d, rv, i, c);
@@ -228,6 +233,10 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
       const double e = bad ? 1.0 : std::min(pixelMax, 1.0);  // as the localisation weighs energy
       energyAll += e * e;
       if (fragile) ++fr.fragilePixels, energyFragile += e * e;
+      if (!fragile && !bad) {
+        for (int k = 0; k < 4; ++k) steadySum[k] += signedDiff[k];
+        ++fr.steadyPixels;
+      }
       fr.maxAllowance = std::max(fr.maxAllowance, a);
       fr.excessOverWarn += excess > th.warn;
       fr.excessOverFail += excess > th.fail;
@@ -242,6 +251,10 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
     fr.percentExcessOverWarn = 100.0 * double(fr.excessOverWarn) / double(n);
     fr.percentExcessOverFail = 100.0 * double(fr.excessOverFail) / double(n);
     fr.trusted = !(fr.fragilePercent > rules.maxFragilePercent);
+    for (int k = 0; k < 4 && fr.steadyPixels; ++k) {
+      const double b = steadySum[k] / double(fr.steadyPixels);
+      if (std::abs(b) > std::abs(fr.steadyBias)) fr.steadyBias = b, fr.steadyBiasChannel = k;
+    }
   }
   for (int c = 0; c < 4; ++c) rep.channels[c] = ch[c].finish(w);
   rep.all = all.finish(w);
@@ -271,6 +284,19 @@ CheckReport comparePlates(const CheckPlate& reference, const CheckPlate& candida
     };
     if (fr.explainedOverFail) rep.reason += explained(fr.explainedOverFail, "--fail");
     else if (fr.explainedOverWarn) rep.reason += explained(fr.explainedOverWarn, "--warn");
+    // a coherent shift of the pixels the reference is sure of: what noise does not do
+    const double bias = std::abs(fr.steadyBias);
+    const CheckVerdict biasVerdict =
+        bias > th.biasFail ? CheckVerdict::Fail : bias > th.biasWarn ? CheckVerdict::Warn : CheckVerdict::Pass;
+    if (int(biasVerdict) > int(rep.verdict)) {
+      const bool fail = biasVerdict == CheckVerdict::Fail;
+      rep.reason = "a steady offset: where the reference is not fragile, channel " +
+                   std::string(1, "RGBA"[fr.steadyBiasChannel]) +
+                   fmt(" differs by %+.3g on average, more than ", fr.steadyBias) + (fail ? "--biasfail" : "--biaswarn") +
+                   fmt(" %g", fail ? th.biasFail : th.biasWarn) +
+                   (rep.verdict == CheckVerdict::Pass ? "" : "; " + rep.reason);
+      rep.verdict = biasVerdict;
+    }
     // too broad an allowance vouches for no pass (where the plain rules pass, none was needed)
     if (!fr.trusted && rawVerdict != CheckVerdict::Pass) {
       const std::string broad = fmt("the reference is fragile at %.3g%% of its pixels, more than %g%%", fr.fragilePercent,

@@ -41,7 +41,8 @@ std::string checkReportJson(const CheckReport& r) {
   j["exit_code"] = verdictExitCode(r.verdict);
   j["reason"] = r.reason;
   j["thresholds"] = {{"warn", t.warn},         {"warnpercent", t.warnPercent}, {"hardwarn", number(t.hardWarn)},
-                     {"fail", t.fail},         {"failpercent", t.failPercent}, {"hardfail", number(t.hardFail)}};
+                     {"fail", t.fail},         {"failpercent", t.failPercent}, {"hardfail", number(t.hardFail)},
+                     {"biaswarn", number(t.biasWarn)}, {"biasfail", number(t.biasFail)}};
   json channels;
   for (int c = 0; c < 4; ++c) channels[std::string(1, "RGBA"[c])] = channelJson(r.channels[c], false);
   j["channels"] = channels;
@@ -95,6 +96,9 @@ std::string checkReportJson(const CheckReport& r) {
     frag["trusted"] = f.trusted;
     frag["explained_over_warn"] = f.explainedOverWarn;
     frag["explained_over_fail"] = f.explainedOverFail;
+    frag["steady_bias"] = {{"value", f.steadyBias},
+                           {"channel", f.steadyBiasChannel >= 0 ? json(std::string(1, "RGBA"[f.steadyBiasChannel])) : json(nullptr)},
+                           {"pixels", f.steadyPixels}};
     frag["excess"] = {{"max", f.maxExcess},
                       {"max_at", f.maxExcessX >= 0 ? json::array({f.maxExcessX, f.maxExcessY}) : json(nullptr)},
                       {"over_warn", f.excessOverWarn},
