@@ -27,6 +27,12 @@ foreach(area model noise io render terrain check)
   clouds_test_area(${area})
 endforeach()
 
+# The GLSL port on this machine's GL (llvmpipe in CI) against cloudcheck (tests/gpu/port_suite_test.cpp).
+if(TARGET cloudgpu_port)
+  clouds_test_area(gpu)
+  target_link_libraries(clouds_tests_gpu PRIVATE cloudgpu_port OpenEXR::OpenEXR)
+endif()
+
 # find_package(libclouds) from an installed tree, as an offline tool would (not in a
 # sanitizer build: the plain consumer cannot load an instrumented library).
 if(NOT CLOUDS_SANITIZE)
