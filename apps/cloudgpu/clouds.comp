@@ -11,7 +11,7 @@
 // block `ShaderUniforms u` generated from libclouds' own field list (clouds/gpu_port.h): every
 // constant of the scene comes from the reference's derivation, none is derived here.
 //
-// Variants (a define each; docs/PORTING.md lists their measured effect):
+// Variants (a define each; bench/README.md, "GPU port", gives what each does to the plate):
 //   BUG_HG_4PI            HG normalised by 1/(4 pi) instead of the original's * pi/4
 //   BUG_MIP_DRIVER        textureLod with the raw lod: the driver's tie rule picks the level
 //   BUG_TYPE_LERP_CLAMPED the cloud-type lerp's 2*type clamped to [0, 1]
