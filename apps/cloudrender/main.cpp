@@ -82,7 +82,7 @@ void writeTextAtomically(const std::filesystem::path& path, const std::string& t
 
 int main(int argc, char** argv) {
   CLI::App app{"cloudrender: render a Nubis-style volumetric cloud plate (libclouds)"};
-  std::string scenePath, outPath, previewPath, dumpPath;
+  std::string scenePath, outPath, previewPath, dumpPath, dumpTexturesDir;
   std::optional<int> width, height, steps, frames, downsample;
   std::optional<float> timeS;
   std::optional<uint32_t> seed;
@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
       app.add_option("-o,--output", outPath, "output plate (OpenEXR, premultiplied RGBA + AOV layers); required "
                                              "unless --dump-uniforms is given");
   app.add_option("--preview", previewPath, "also write a PNG of the plate over the scene's background")->needs(output);
+  app.add_option("--dump-textures", dumpTexturesDir,
+                 "write the texels a GPU port uploads (both volumes' mip levels as TGA slices, the 2D textures as "
+                 "TGA, textures.json) into this directory; without -o nothing is rendered");
   app.add_option("--dump-uniforms", dumpPath,
                  "write the constants a GPU port takes for this scene (uniform block with std140 offsets, camera, "
                  "cloud-image size, every frame's jitter; docs/PORTING.md) as JSON; without -o nothing is rendered");
@@ -123,7 +126,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  if (outPath.empty() && dumpPath.empty()) return app.exit(CLI::RequiredError("--output (or --dump-uniforms)"));
+  if (outPath.empty() && dumpPath.empty() && dumpTexturesDir.empty())
+    return app.exit(CLI::RequiredError("--output (or --dump-uniforms, --dump-textures)"));
 
   bool dumped = false;
   try {
@@ -148,7 +152,7 @@ int main(int argc, char** argv) {
     if (!dumpPath.empty()) {
       writeTextAtomically(dumpPath, clouds::portConstantsJson(scene), "--dump-uniforms");
       dumped = true;
-      if (outPath.empty()) {
+      if (outPath.empty() && dumpTexturesDir.empty()) {
         const clouds::PortFrame p = clouds::portFrame(scene);
         std::printf("cloudrender: port constants of %dx%d (clouds %dx%d, %zu uniforms in a %zu-byte std140 block, "
                     "%d frame%s) -> %s\n",
@@ -157,11 +161,18 @@ int main(int argc, char** argv) {
         return 0;
       }
     }
+    ProgressBar bar(!quiet);
+    if (!dumpTexturesDir.empty() && outPath.empty()) {
+      auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });
+      clouds::writePortTextures(dumpTexturesDir, *textures);
+      std::printf("cloudrender: the scene's textures as a port uploads them -> %s\n", dumpTexturesDir.c_str());
+      return 0;
+    }
     ensureParent(outPath, "--output");
     if (!previewPath.empty()) ensureParent(previewPath, "--preview");
 
-    ProgressBar bar(!quiet);
     auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });
+    if (!dumpTexturesDir.empty()) clouds::writePortTextures(dumpTexturesDir, *textures);
     const auto t1 = std::chrono::steady_clock::now();
     clouds::RenderOptions opt;
     opt.threads = threads;

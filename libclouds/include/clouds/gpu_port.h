@@ -10,10 +10,12 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "clouds/scene.h"
+#include "clouds/textures.h"
 
 namespace clouds {
 
@@ -61,5 +63,13 @@ PortJitter portFrameJitter(const Scene& scene, int frame);
 /// Everything above for a scene as JSON: the block's members (value, GLSL type, std140
 /// offset), the plate constants and every frame's jitter (`cloudrender --dump-uniforms`).
 std::string portConstantsJson(const Scene& scene);
+
+/// The texels a port uploads, for an engine that cannot link libclouds (`cloudrender
+/// --dump-textures`): into `dir`, every mip level of the two volumes in the original's
+/// TGA-slice layout (shape.mip0.tga, ...: slices side by side, bottom row first), the four 2D
+/// textures as uncompressed TGA (weather.tga, curl.tga, blue_noise.tga, alto.tga; bottom row
+/// first = v = 0), and textures.json naming each file with its size, channels, wrap and levels.
+/// Each file is written atomically; throws clouds::Error naming the file on failure.
+void writePortTextures(const std::filesystem::path& dir, const TextureSet& textures);
 
 }  // namespace clouds
