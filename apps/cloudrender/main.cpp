@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +13,8 @@
 
 #include "clouds/clouds.h"
 #include "clouds/gpu_port.h"
+#include "clouds/image_io.h"
+#include "frame_range.h"
 
 namespace {
 
@@ -87,8 +91,9 @@ int main(int argc, char** argv) {
   std::optional<float> timeS;
   std::optional<uint32_t> seed;
   int threads = 0, tile = 16;
-  std::string isa = "auto";
-  bool quiet = false;
+  std::string isa = "auto", rangeText, blendText;
+  double fps = 24;
+  bool quiet = false, skipExisting = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
       ->check(CLI::ExistingFile);
   CLI::Option* output =
@@ -116,11 +121,20 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
   app.add_option("--time", timeS, "time in seconds for the winds (overrides time_s)");
   app.add_option("--seed", seed, "jitter sequence seed (overrides clouds.seed)");
+  app.add_option("--range", rangeText,
+                 "render frames FIRST-LAST[xSTEP] (e.g. 1-240, 1-240x2, 7) in one process: frame n at time_s + n / "
+                 "fps; '#' in -o and --preview marks the zero-padded frame number (plate.####.exr)");
+  app.add_option("--fps", fps, "frames per second of --range")->capture_default_str();
+  app.add_option("--blend-range", blendText,
+                 "with --range: weather.blend follows the frames, 0 at FIRST to 1 at LAST (towards weather.next_seed)");
+  app.add_flag("--skip-existing", skipExisting, "with --range: leave frames whose plate (and preview) is already there");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
   app.footer(
       "Renders SCENE (or the built-in scene) to -o; with --dump-uniforms as well it first writes the GPU port's\n"
       "constants of that same scene, flags applied; --dump-uniforms without -o only writes them (no textures are\n"
-      "loaded, nothing is rendered). Any bad input: a message naming the file or key, exit 1, no output file.");
+      "loaded, nothing is rendered). --range renders a sequence in one process, each frame with the bits it has\n"
+      "alone; --skip-existing resumes a stopped one. Any bad input: a message naming the file or key, exit 1, no\n"
+      "output file.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -168,50 +182,133 @@ int main(int argc, char** argv) {
       std::printf("cloudrender: the scene's textures as a port uploads them -> %s\n", dumpTexturesDir.c_str());
       return 0;
     }
-    ensureParent(outPath, "--output");
-    if (!previewPath.empty()) ensureParent(previewPath, "--preview");
-
-    auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });
-    if (!dumpTexturesDir.empty()) clouds::writePortTextures(dumpTexturesDir, *textures);
-    const auto t1 = std::chrono::steady_clock::now();
-    clouds::RenderOptions opt;
-    opt.threads = threads;
-    opt.tileSize = tile;
-    opt.isa = clouds::parseIsa(isa);
-    opt.progress = [&](float f) { bar("render", f); };
-    clouds::Plate plate = clouds::renderPlate(scene, *textures, opt);
-
-    // the preview first: the EXR writer then takes the plate's buffers instead of copying
-    clouds::Image8 preview;
-    if (!previewPath.empty()) preview = clouds::compositePreview(scene, plate);
-    const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
-    const clouds::RenderTimings timings = plate.timings;
-    const std::string kernel = plate.kernel;
-    clouds::writePlateExr(outPath, scene, std::move(plate));
-    if (!previewPath.empty()) {
-      try {
-        clouds::writePng(previewPath, preview);
-      } catch (...) {
-        std::filesystem::remove(outPath);  // all or nothing
-        throw;
-      }
+    // The frames: the scene itself, or --range, frame n at time_s + n / fps. Each frame is a
+    // pure function of the scene and n, so it has the same bits alone or in a sequence; the
+    // sequence reuses the loaded textures, the plate's buffers and its terrain.
+    const bool sequence = !rangeText.empty();
+    std::vector<int> frameList = {0};
+    if (sequence) {
+      frameList = cloudrender::parseFrameRange(rangeText).frames();
+      if (!(fps > 0) || !std::isfinite(fps)) throw clouds::Error("--fps: expected a number > 0");
+      if (frameList.size() > 1 && !cloudrender::hasFramePlaceholder(outPath))
+        throw clouds::Error("--output: " + std::to_string(frameList.size()) + " frames need '#' in the name for the "
+                            "frame number (e.g. plate.####.exr), got \"" + outPath + "\"");
+      if (frameList.size() > 1 && !previewPath.empty() && !cloudrender::hasFramePlaceholder(previewPath))
+        throw clouds::Error("--preview: " + std::to_string(frameList.size()) + " frames need '#' in the name, got \"" +
+                            previewPath + "\"");
+      cloudrender::expandFramePattern(outPath, frameList[0], "--output");  // one run of '#' only
+      if (!previewPath.empty()) cloudrender::expandFramePattern(previewPath, frameList[0], "--preview");
     }
-    const double texSecs = std::chrono::duration<double>(t1 - t0).count();
-    const int ds = scene.clouds.downsample;
-    const double cloudPixels = double(scene.width / ds) * (scene.height / ds);
-    std::printf("cloudrender: %dx%d (clouds %dx%d, %d steps, %d frame%s) in %.3f s render + %.3f s textures, "
-                "%.2f Mpx/s, %.1f M density samples, %s -> %s\n",
-                scene.width, scene.height, scene.width / ds, scene.height / ds, scene.clouds.steps,
-                scene.clouds.temporal ? scene.clouds.frames : 1,
-                (scene.clouds.temporal ? scene.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs,
-                cloudPixels / renderSeconds * 1e-6, densitySamples * 1e-6,
-                kernel.c_str(), outPath.c_str());
-    if (scene.terrain)
-      std::printf("cloudrender: terrain %.3f s of it: build %.3f s, cloud-shadow map %.3f s, full-resolution pass "
-                  "%.3f s; ray queries %.3f CPU s for %.2f M rays (clouds %.3f s, upscale %.3f s)\n",
-                  timings.terrainBuild + timings.cloudShadowMap + timings.terrainCompose, timings.terrainBuild,
-                  timings.cloudShadowMap, timings.terrainCompose, timings.traceCpu, double(timings.rays) * 1e-6,
-                  timings.clouds, timings.upscale);
+    if (!blendText.empty()) {
+      if (!scene.weather.next_seed)
+        throw clouds::Error("--blend-range: the weather blends towards weather.next_seed, which the scene does not set");
+      if (!scene.textures.weather.empty())
+        throw clouds::Error("--blend-range: the scene reads its weather map from a file (textures.weather), which "
+                            "does not blend");
+    }
+    const cloudrender::FrameRange blendRange =
+        blendText.empty() ? cloudrender::FrameRange{} : cloudrender::parseFrameRange(blendText, "--blend-range");
+    const clouds::Scene base = scene;
+    auto frameScene = [&](int n) {
+      clouds::Scene s = base;
+      if (sequence) s.time_s = float(double(base.time_s) + double(n) / fps);
+      if (!blendText.empty()) {
+        const double span = double(blendRange.last) - double(blendRange.first);
+        const double t = span > 0 ? (double(n) - double(blendRange.first)) / span : (n >= blendRange.first ? 1.0 : 0.0);
+        s.weather.blend = float(std::clamp(t, 0.0, 1.0));
+      }
+      return s;
+    };
+    auto outputOf = [&](int n) { return sequence ? cloudrender::expandFramePattern(outPath, n) : outPath; };
+    auto previewOf = [&](int n) { return sequence ? cloudrender::expandFramePattern(previewPath, n) : previewPath; };
+    /// A frame already there: a complete EXR plate (the writers are atomic, so a file is whole
+    /// or absent; one that does not read is rendered again).
+    auto alreadyRendered = [&](int n) {
+      if (!std::filesystem::exists(outputOf(n)) || (!previewPath.empty() && !std::filesystem::exists(previewOf(n))))
+        return false;
+      try {
+        int w = 0, h = 0;
+        clouds::readExrLayer(outputOf(n), "", &w, &h);
+        return w == base.width && h == base.height;
+      } catch (const clouds::Error&) {
+        return false;
+      }
+    };
+
+    clouds::Plate plate;  // reused by every frame: its buffers and terrain
+    size_t done = 0, skipped = 0;
+    const auto tSeq = std::chrono::steady_clock::now();
+    for (size_t k = 0; k < frameList.size(); ++k) {
+      const int n = frameList[k];
+      const std::string out = outputOf(n), previewOut = previewOf(n);
+      if (skipExisting && alreadyRendered(n)) {
+        ++skipped;
+        if (!quiet && sequence) std::fprintf(stderr, "cloudrender: frame %d exists, skipped (%s)\n", n, out.c_str());
+        continue;
+      }
+      const clouds::Scene frame = frameScene(n);
+      clouds::validateScene(frame);
+      ensureParent(out, "--output");
+      if (!previewOut.empty()) ensureParent(previewOut, "--preview");
+      const auto tf = std::chrono::steady_clock::now();
+      auto textures = clouds::loadTextures(frame, [&](float f) { bar("textures", f); });
+      if (!dumpTexturesDir.empty() && k == 0) clouds::writePortTextures(dumpTexturesDir, *textures);
+      const auto t1 = std::chrono::steady_clock::now();
+      clouds::RenderOptions opt;
+      opt.threads = threads;
+      opt.tileSize = tile;
+      opt.isa = clouds::parseIsa(isa);
+      opt.progress = [&](float f) { bar("render", f); };
+      clouds::renderPlate(frame, *textures, plate, opt);
+
+      // the preview first: the EXR writer then copies the plate's buffers, which the next frame reuses
+      clouds::Image8 preview;
+      if (!previewOut.empty()) preview = clouds::compositePreview(frame, plate);
+      const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
+      const clouds::RenderTimings timings = plate.timings;
+      const std::string kernel = plate.kernel;
+      if (sequence) clouds::writePlateExr(out, frame, plate);
+      else clouds::writePlateExr(out, frame, std::move(plate));
+      if (!previewOut.empty()) {
+        try {
+          clouds::writePng(previewOut, preview);
+        } catch (...) {
+          std::filesystem::remove(out);  // all or nothing
+          throw;
+        }
+      }
+      ++done;
+      const double texSecs = std::chrono::duration<double>(t1 - (sequence ? tf : t0)).count();
+      const int ds = frame.clouds.downsample;
+      const double cloudPixels = double(frame.width / ds) * (frame.height / ds);
+      if (sequence) {
+        // progress and an ETA over the whole range, from the frames rendered so far
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - tSeq).count();
+        const size_t left = frameList.size() - k - 1;
+        if (!quiet)
+          std::fprintf(stderr, "cloudrender: frame %d (%zu/%zu, %.0f%%) %.3f s render, %.3f s in all; ETA %.1f s -> %s\n",
+                       n, k + 1, frameList.size(), 100.0 * double(k + 1) / double(frameList.size()), renderSeconds,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count(),
+                       left ? elapsed / double(done) * double(left) : 0.0, out.c_str());
+        continue;
+      }
+      std::printf("cloudrender: %dx%d (clouds %dx%d, %d steps, %d frame%s) in %.3f s render + %.3f s textures, "
+                  "%.2f Mpx/s, %.1f M density samples, %s -> %s\n",
+                  frame.width, frame.height, frame.width / ds, frame.height / ds, frame.clouds.steps,
+                  frame.clouds.temporal ? frame.clouds.frames : 1,
+                  (frame.clouds.temporal ? frame.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs,
+                  cloudPixels / renderSeconds * 1e-6, densitySamples * 1e-6, kernel.c_str(), out.c_str());
+      if (frame.terrain)
+        std::printf("cloudrender: terrain %.3f s of it: build %.3f s, cloud-shadow map %.3f s, full-resolution pass "
+                    "%.3f s; ray queries %.3f CPU s for %.2f M rays (clouds %.3f s, upscale %.3f s)\n",
+                    timings.terrainBuild + timings.cloudShadowMap + timings.terrainCompose, timings.terrainBuild,
+                    timings.cloudShadowMap, timings.terrainCompose, timings.traceCpu, double(timings.rays) * 1e-6,
+                    timings.clouds, timings.upscale);
+    }
+    if (sequence)
+      std::printf("cloudrender: %zu frame%s of %s rendered, %zu skipped, in %.2f s -> %s\n", done, done == 1 ? "" : "s",
+                  rangeText.c_str(), skipped,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - tSeq).count(), outPath.c_str());
   } catch (const std::exception& e) {
     std::error_code ec;
     if (dumped) std::filesystem::remove(dumpPath, ec);  // all or nothing: no dump of a failed render
