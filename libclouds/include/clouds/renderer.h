@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "clouds/image_io.h"
 #include "clouds/scene.h"
 #include "clouds/textures.h"
 
@@ -61,6 +62,13 @@ struct RenderOptions {
   bool fixedSwitches = true;
   /// Zero (the default): the exact reference, the same bits as a render without it.
   RenderPerturbation perturbation;
+  /// Render only this box of plate pixels, [x0, x1) x [y0, y1) (row 0 = top); an empty box is
+  /// the whole plate. Every pixel of it, AOVs included, has the bits it has in the whole plate:
+  /// the tiles of the cloud image that the box's upscale reads are rendered, the others not.
+  struct PixelBox {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+  } crop;
 };
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).
@@ -117,6 +125,10 @@ class PlateCache {
 /// With a terrain, rgba is the cloud plate held out by the terrain and `beauty` the composite.
 struct Plate {
   int width = 0, height = 0;
+  /// The frame this plate is a part of: its pixels are [x0, x0 + width) x [y0, y0 + height) of
+  /// a displayWidth x displayHeight frame (RenderOptions::crop; the whole frame otherwise).
+  int x0 = 0, y0 = 0;
+  int displayWidth = 0, displayHeight = 0;
   std::vector<float> rgba;           ///< premultiplied RGBA as the shader computes it
   std::vector<float> volumeAlpha;    ///< alpha of the volumetric layer alone
   std::vector<float> cloudDistance;  ///< metres to the first cloud sample (100*far_plane if none)
@@ -148,12 +160,49 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
 /// 8-bit as-is ("Gamma" space), row 0 = bottom like every Image8.
 Image8 compositePreview(const Scene& scene, const Plate& plate);
 
-/// Write the plate as a layered OpenEXR: RGBA (the cloud plate), transmittance.Y,
-/// cloud_distance.Z, samples.Y, and with a terrain beauty.RGBA, depth.Z, cloud_shadow.Y;
-/// the scene (JSON) and render time in the header.
-void writePlateExr(const std::filesystem::path& path, const Scene& scene, const Plate& plate);
+/// The layers of a plate's EXR. The three terrain layers exist in a plate with a terrain
+/// only; selected without one, they are left out.
+struct PlateLayers {
+  bool rgba = true;           ///< R,G,B,A FLOAT: the cloud plate, the reference a GPU port is checked against
+  bool transmittance = true;  ///< transmittance.Y HALF: 1 - alpha of the volumetric layer (a matte)
+  bool cloudDistance = true;  ///< cloud_distance.Z FLOAT: metres to the first cloud sample
+  /// samples.Y: density evaluations per pixel (a cost heat map, not an image to composite):
+  /// UINT, the count, for one frame; FLOAT, the mean over the frames, for several.
+  bool samples = false;
+  bool beauty = true;         ///< beauty.R,G,B,A FLOAT: terrain, sky and clouds
+  bool depth = true;          ///< depth.Z FLOAT: metres to the terrain
+  bool cloudShadow = true;    ///< cloud_shadow.Y HALF: sun transmittance at the ground (a matte)
+
+  /// Every layer.
+  static PlateLayers all();
+  /// No layer (the list a selection starts from).
+  static PlateLayers none();
+};
+/// Parse a comma-separated list of layer names: rgba, transmittance, cloud_distance, samples,
+/// beauty, depth, cloud_shadow, or `all`, `default` (PlateLayers{}: what a compositor takes,
+/// every layer but samples), `none` (alone: the main RGBA only, no AOV). Names add up.
+/// Throws clouds::Error naming the valid names on an unknown or empty one.
+PlateLayers parsePlateLayers(const std::string& list);
+
+/// How writePlateExr encodes the file; the pixels do not depend on `threads`.
+struct PlateExrOptions {
+  /// Lossless by default: the main RGBA is a reference plate. B44 and DWAA are lossy
+  /// (exrCompressionIsLossless; DWAA rounds the FLOAT R, G, B to half and quantises them).
+  ExrCompression compression = ExrCompression::Zip;
+  PlateLayers layers;
+  int threads = 0;  ///< threads compressing the file; 0: one per core
+};
+
+/// Write the plate as a layered OpenEXR: by default RGBA (the cloud plate), transmittance.Y,
+/// cloud_distance.Z, and with a terrain beauty.RGBA, depth.Z, cloud_shadow.Y (`options`
+/// choose the layers, samples.Y among them, and the compression); the scene (JSON), render
+/// time and sample count in the header. Atomic: a failure leaves no file; an unwritable
+/// path throws clouds::Error naming it.
+void writePlateExr(const std::filesystem::path& path, const Scene& scene, const Plate& plate,
+                   const PlateExrOptions& options = {});
 /// The same, consuming the plate's buffers instead of copying them (a 1080p plate holds
 /// 58 MiB of floats: this keeps the peak memory of a render-and-write at one copy).
-void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&& plate);
+void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&& plate,
+                   const PlateExrOptions& options = {});
 
 }  // namespace clouds

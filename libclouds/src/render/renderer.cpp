@@ -4,6 +4,7 @@
 // tiles only partition the work, and each pixel's frames are summed in frame order in
 // double, so the plate has the same bits for any thread count or tile size.
 #include "clouds/renderer.h"
+#include "clouds/error.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -78,6 +79,12 @@ Plate renderPlate(const Scene& scene, const TextureSet& textures, const RenderOp
 
 void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, const RenderOptions& options) {
   validateScene(scene);
+  const RenderOptions::PixelBox& crop = options.crop;
+  const bool cropped = !crop.empty();
+  if (cropped && (crop.x0 < 0 || crop.y0 < 0 || crop.x1 > scene.width || crop.y1 > scene.height))
+    throw Error("crop box " + std::to_string(crop.x0) + "," + std::to_string(crop.y0) + "," + std::to_string(crop.x1) +
+                "," + std::to_string(crop.y1) + " is not inside the " + std::to_string(scene.width) + "x" +
+                std::to_string(scene.height) + " plate");
   const auto t0 = std::chrono::steady_clock::now();
   kernel::ShaderUniforms u = kernel::computeUniforms(scene);
   perturbUniforms(options.perturbation, u);
@@ -116,6 +123,15 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   const int tile = std::max(1, options.tileSize);
   const int tilesX = (img.width + tile - 1) / tile, tilesY = (img.height + tile - 1) / tile;
   const int tiles = tilesX * tilesY;
+  // A crop renders the tiles that hold the cloud pixels its upscale reads; the others are
+  // zeros that no pixel of the crop reads (each pixel is a pure function of its coordinates,
+  // so the rendered ones have the whole plate's bits).
+  int needX0 = 0, needX1 = img.width, needY0 = 0, needY1 = img.height;
+  if (cropped) {
+    upscaleSourceSpan(crop.x0, crop.x1, img.width, scene.width, needX0, needX1);
+    upscaleSourceSpan(crop.y0, crop.y1, img.height, scene.height, needY0, needY1);
+  }
+  auto needed = [&](int x0, int y0, int x1, int y1) { return x0 < needX1 && needX0 < x1 && y0 < needY1 && needY0 < y1; };
   std::atomic<int> done{0};
   std::mutex progressMutex;
   plate.width = scene.width;
@@ -169,7 +185,17 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
       for (int k = next++; k < tiles; k = next++) {
         const int t = order[size_t(k)];
         const int tx0 = (t % tilesX) * tile, ty0 = (t / tilesX) * tile;
-        renderTile(job, tx0, ty0, std::min(tx0 + tile, img.width), std::min(ty0 + tile, img.height));
+        const int tx1 = std::min(tx0 + tile, img.width), ty1 = std::min(ty0 + tile, img.height);
+        if (needed(tx0, ty0, tx1, ty1)) {
+          renderTile(job, tx0, ty0, tx1, ty1);
+        } else {
+          for (int y = ty0; y < ty1; ++y) {
+            const size_t row = size_t(y) * img.width;
+            std::fill(img.rgba.data() + (row + tx0) * 4, img.rgba.data() + (row + tx1) * 4, 0.f);
+            for (float* layer : {img.volumeAlpha.data(), img.cloudDistance.data(), img.samples.data()})
+              std::fill(layer + row + tx0, layer + row + tx1, 0.f);
+          }
+        }
         upscale.tileDone(t / tilesX);
         const int d = ++done;
         if (options.progress) {
@@ -197,6 +223,25 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     }
   };
   inArena(work);
+  plate.x0 = plate.y0 = 0;
+  plate.displayWidth = scene.width;
+  plate.displayHeight = scene.height;
+  if (cropped) {
+    // the box out of every layer the render made
+    const int cw = crop.x1 - crop.x0, ch = crop.y1 - crop.y0;
+    auto cut = [&](std::vector<float>& layer, int channels) {
+      if (layer.empty()) return;
+      std::vector<float> box(size_t(cw) * ch * channels);
+      for (int y = 0; y < ch; ++y)
+        std::copy_n(layer.data() + (size_t(crop.y0 + y) * scene.width + crop.x0) * channels, size_t(cw) * channels,
+                    box.data() + size_t(y) * cw * channels);
+      layer = std::move(box);
+    };
+    cut(plate.rgba, 4), cut(plate.volumeAlpha, 1), cut(plate.cloudDistance, 1), cut(plate.samples, 1);
+    cut(plate.beauty, 4), cut(plate.depth, 1), cut(plate.cloudShadow, 1);
+    plate.width = cw, plate.height = ch;
+    plate.x0 = crop.x0, plate.y0 = crop.y0;
+  }
   plate.densitySamples = densityTotal * (scene.clouds.temporal ? scene.clouds.frames : 1);
   plate.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

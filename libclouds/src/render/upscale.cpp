@@ -40,6 +40,16 @@ int nearestIndex(int x, int s, int d) { return std::min(s - 1, int(int64_t(x) * 
 
 }  // namespace
 
+void upscaleSourceSpan(int o0, int o1, int s, int d, int& i0, int& i1) {
+  i0 = s, i1 = 0;
+  for (int o = o0; o < o1; ++o) {
+    const BandedUpscale::Tap t = s == d ? BandedUpscale::Tap{o, o, 0.f} : texelTaps(o, s, d);
+    const int n = s == d ? o : nearestIndex(o, s, d);
+    i0 = std::min({i0, t.i0, t.i1, n});
+    i1 = std::max({i1, t.i0 + 1, t.i1 + 1, n + 1});
+  }
+}
+
 BandedUpscale::BandedUpscale(const CloudImage& image, int tile, int tilesX, Plate& plate)
     : image_(image), plate_(plate), tile_(tile), tilesX_(tilesX) {
   const int sw = image.width, sh = image.height, dw = plate.width, dh = plate.height;

@@ -28,6 +28,10 @@ struct CloudImage {
         samples(size_t(w) * h) {}
 };
 
+/// The source texels [i0, i1) along an axis of s source texels that the outputs [o0, o1) of d
+/// read, bilinear taps and nearest ones together (what a crop of the plate needs rendered).
+void upscaleSourceSpan(int o0, int o1, int s, int d, int& i0, int& i1);
+
 /// Upscales `image` into `plate` (rgba and volumeAlpha bilinear with clamp-to-edge, as the GPU
 /// samples the low-resolution target; cloudDistance and samples nearest; an exact copy at the
 /// same size) in bands of the image's tile rows, and sums the image's samples per tile row.
