@@ -12,7 +12,8 @@ namespace {
 Image8 readImage8(const std::filesystem::path& p) { noIo(p); }
 ImageF readImageF(const std::filesystem::path& p) { noIo(p); }
 Volume8 readVolume8(const std::filesystem::path& p, const VolumeReadOptions&) { noIo(p); }
-void writeLayeredExr(const std::filesystem::path& p, int, int, const std::vector<ExrLayer>&, const Metadata&) {
+void writeLayeredExr(const std::filesystem::path& p, int, int, const std::vector<ExrLayer>&, const Metadata&,
+                     const ExrWriteOptions&) {
   noIo(p);
 }
 void writeImageExr(const std::filesystem::path& p, const ImageF&, const Metadata&) { noIo(p); }

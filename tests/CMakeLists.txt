@@ -26,6 +26,8 @@ endfunction()
 foreach(area model noise io render terrain check)
   clouds_test_area(${area})
 endforeach()
+# The EXR tests read headers with OpenEXR itself, not only through libclouds' reader.
+target_link_libraries(clouds_tests_io PRIVATE OpenEXR::OpenEXR)
 
 # The GLSL port on this machine's GL (llvmpipe in CI) against cloudcheck (tests/gpu/port_suite_test.cpp).
 if(TARGET cloudgpu_port)

@@ -59,17 +59,48 @@ void requirePngSupport();
 /// Write an 8-bit image as uncompressed TGA (bottom row first; 2 channels become grey,grey,grey,alpha).
 void writeTga(const std::filesystem::path& path, const Image8& img);
 
+/// How an EXR file's pixel blocks are compressed (OpenEXR's methods of the same names).
+/// None, Rle, Zips (zlib per line), Zip (zlib per 16 lines) and Piz (wavelet + Huffman) are
+/// lossless. B44 is lossy on HALF channels (FLOAT and UINT ones it stores uncompressed);
+/// Dwaa is lossy (DCT) on the colour and luminance channels R, G, B and Y of every layer,
+/// HALF and FLOAT alike (a FLOAT one is rounded to half first), and lossless on the others.
+enum class ExrCompression { None, Rle, Zips, Zip, Piz, B44, Dwaa };
+/// "none", "rle", "zips", "zip", "piz", "b44", "dwaa".
+const char* exrCompressionName(ExrCompression compression);
+/// Parse a compression name; throws clouds::Error naming the valid ones on any other.
+ExrCompression parseExrCompression(const std::string& name);
+/// Whether every channel reads back with the bits it was written with.
+bool exrCompressionIsLossless(ExrCompression compression);
+
+/// How a layer's channels are stored. The pixels are floats in memory either way: Half
+/// rounds them to the nearest binary16, Uint to the nearest whole number clamped to
+/// [0, 2^32 - 1] (ties to even both; NaN: 0).
+enum class ExrPixelType { Float, Half, Uint };
+
 /// One named layer of a multi-layer EXR plate: channels interleaved, row 0 = TOP row.
 struct ExrLayer {
   std::string name;                   ///< "" for the main RGBA layer
   std::vector<std::string> channels;  ///< e.g. {"R","G","B","A"} or {"Z"}
   std::vector<float> pixels;          ///< width*height*channels.size()
+  ExrPixelType type = ExrPixelType::Float;  ///< as stored in the file
 };
-/// Write a multi-layer scanline EXR (32-bit float, ZIP), layer.channel naming, with metadata.
+
+/// How writeLayeredExr encodes a file; the pixels do not depend on `threads`.
+struct ExrWriteOptions {
+  ExrCompression compression = ExrCompression::Zip;
+  /// Threads that compress the file's line blocks (OpenEXR's process-wide pool, which a
+  /// write grows to this and never shrinks); 0: one per core.
+  int threads = 0;
+};
+
+/// Write a multi-layer scanline EXR (each layer in its type; ZIP unless `options` say
+/// otherwise), layer.channel naming, with metadata.
 void writeLayeredExr(const std::filesystem::path& path, int width, int height,
-                     const std::vector<ExrLayer>& layers, const Metadata& metadata = {});
+                     const std::vector<ExrLayer>& layers, const Metadata& metadata = {},
+                     const ExrWriteOptions& options = {});
 /// Read one layer of a multi-layer EXR ("" = the R,G,B,A layer); row 0 = TOP row. Channels
-/// come back in the order R, G, B, Y, A, then the others by name (EXR keeps no order).
+/// come back in the order R, G, B, Y, A, then the others by name (EXR keeps no order), as
+/// floats whatever their type in the file; `type` is that type (Float where they differ).
 ExrLayer readExrLayer(const std::filesystem::path& path, const std::string& layer,
                       int* width, int* height, Metadata* metadata = nullptr);
 

@@ -1,4 +1,5 @@
-// OpenEXR files of libclouds (exr.h): float images, layered plates and their metadata.
+// OpenEXR files of libclouds (exr.h): float images, layered plates (float, half and uint
+// channels, any of OpenEXR's lossless compressions or the lossy B44 and DWAA) and their metadata.
 #include "io/exr.h"
 
 #include <OpenEXR/ImfChannelList.h>
@@ -10,8 +11,13 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
+#include <Imath/half.h>
+
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -66,31 +72,63 @@ bool reservedAttribute(const Imf::Header& header, const std::string& key) {
   return key.empty() || kMultiPart.count(key) || header.find(key) != header.end();
 }
 
-/// Threads of OpenEXR's global pool: one per core, set up on first use.
-int exrThreads() {
-  static const int n = [] {
-    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-    if (Imf::globalThreadCount() < cores) Imf::setGlobalThreadCount(cores);
-    return Imf::globalThreadCount();
-  }();
-  return n;
+/// The `numThreads` of an OutputFile that compresses on `threads` threads (0: one per core).
+/// OpenEXR compresses a file's 16-line blocks as tasks on one process-wide pool, and keeps
+/// 2 * numThreads blocks in flight. The pool only ever grows here: shrinking it drops the
+/// tasks queued on it (IlmThread's finish() clears its queue), which would hang a write in
+/// flight on another thread. So a write that should use fewer threads than the pool has
+/// keeps fewer blocks in flight instead (half its thread count: at most that many compress
+/// at once; 0, one block at a time, for one thread).
+int exrFileThreads(int threads) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const int want = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  if (Imf::globalThreadCount() < want) Imf::setGlobalThreadCount(want);
+  return Imf::globalThreadCount() == want ? want : want / 2;
+}
+
+Imf::Compression imfCompression(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::B44: return Imf::B44_COMPRESSION;
+    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
+
+Imf::PixelType imfType(ExrPixelType t) {
+  switch (t) {
+    case ExrPixelType::Float: return Imf::FLOAT;
+    case ExrPixelType::Half: return Imf::HALF;
+    case ExrPixelType::Uint: return Imf::UINT;
+  }
+  return Imf::FLOAT;
+}
+
+ExrPixelType pixelTypeOf(Imf::PixelType t) {
+  return t == Imf::HALF ? ExrPixelType::Half : t == Imf::UINT ? ExrPixelType::Uint : ExrPixelType::Float;
 }
 
 }  // namespace
 
 void writeExr(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
-              const Metadata& metadata, const Metadata& own) {
+              const Metadata& metadata, const Metadata& own, const ExrWriteOptions& options) {
   if (width <= 0 || height <= 0)
     fail("cannot write EXR", target, "image size " + std::to_string(width) + "x" + std::to_string(height));
   if (slices.empty()) fail("cannot write EXR", target, "no channels");
+  if (options.threads < 0) fail("cannot write EXR", target, "thread count " + std::to_string(options.threads));
   Imf::Header header(width, height);
-  header.compression() = Imf::ZIP_COMPRESSION;
+  header.compression() = imfCompression(options.compression);
   Imf::FrameBuffer frame;
   for (const ExrSlice& s : slices) {
     if (s.name.empty() || header.channels().findChannel(s.name))
       fail("cannot write EXR", target, "empty or duplicate channel name '" + s.name + "'");
-    header.channels().insert(s.name, Imf::Channel(Imf::FLOAT));
-    frame.insert(s.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(s.base)), s.xStride,
+    header.channels().insert(s.name, Imf::Channel(imfType(s.type)));
+    frame.insert(s.name, Imf::Slice(imfType(s.type), static_cast<char*>(const_cast<void*>(s.base)), s.xStride,
                                     s.yStride));
   }
   const Imf::Header plain = header;  // before any metadata: what is reserved
@@ -100,11 +138,13 @@ void writeExr(const fs::path& target, int width, int height, const std::vector<E
         fail("cannot write EXR", target, "metadata key '" + key + "' is a reserved EXR attribute");
       header.insert(key, Imf::StringAttribute(value));
     }
+  const int fileThreads = exrFileThreads(options.threads);
   atomicWrite(target, [&](const fs::path& tmp) {
     // ZIP compression of a 1080p plate's layers takes longer than rendering it on one
-    // thread; OpenEXR compresses its 16-line blocks in parallel on its own pool (the bytes
-    // do not depend on the thread count).
-    Imf::OutputFile file(tmp.c_str(), header, exrThreads());
+    // thread; OpenEXR compresses its blocks in parallel on its pool (the bytes do not
+    // depend on the thread count), and the whole frame goes in one writePixels call so
+    // that every block of it can be in flight.
+    Imf::OutputFile file(tmp.c_str(), header, fileThreads);
     file.setFrameBuffer(frame);
     file.writePixels(height);
   });
@@ -151,7 +191,10 @@ ExrPlanes readExr(const fs::path& path, const std::function<bool(const std::stri
     out.metadata = stringAttributes(file.header());
     const Imf::ChannelList& channels = file.header().channels();
     for (auto it = channels.begin(); it != channels.end(); ++it)
-      if (select(it.name())) out.names.push_back(it.name());
+      if (select(it.name())) {
+        out.names.push_back(it.name());
+        out.types.push_back(pixelTypeOf(it.channel().type));
+      }
     const double decodedBytes = double(out.width) * out.height * double(out.names.size()) * sizeof(float);
     if (decodedBytes > kAlwaysAllowedBytes + kMaxExpansion * fileBytes)
       fail("cannot read EXR", path,
@@ -211,6 +254,40 @@ void writeImageExr(const fs::path& path, const ImageF& img, const Metadata& meta
 
 namespace {
 
+struct CompressionInfo {
+  ExrCompression compression;
+  const char* name;
+  bool lossless;
+};
+constexpr CompressionInfo kCompressions[] = {
+    {ExrCompression::None, "none", true}, {ExrCompression::Rle, "rle", true},
+    {ExrCompression::Zips, "zips", true}, {ExrCompression::Zip, "zip", true},
+    {ExrCompression::Piz, "piz", true},   {ExrCompression::B44, "b44", false},
+    {ExrCompression::Dwaa, "dwaa", false}};
+
+const CompressionInfo& infoOf(ExrCompression c) {
+  for (const CompressionInfo& i : kCompressions)
+    if (i.compression == c) return i;
+  throw Error("unknown EXR compression " + std::to_string(int(c)));
+}
+
+}  // namespace
+
+const char* exrCompressionName(ExrCompression compression) { return infoOf(compression).name; }
+
+bool exrCompressionIsLossless(ExrCompression compression) { return infoOf(compression).lossless; }
+
+ExrCompression parseExrCompression(const std::string& name) {
+  std::string valid;
+  for (const CompressionInfo& i : kCompressions) {
+    if (name == i.name) return i.compression;
+    valid += std::string(valid.empty() ? "" : ", ") + i.name;
+  }
+  throw Error("unknown EXR compression '" + name + "' (expected one of " + valid + ")");
+}
+
+namespace {
+
 // Layer of a full channel name: everything before the last dot ("" for plain names).
 std::string layerOf(const std::string& name) {
   const size_t dot = name.rfind('.');
@@ -220,12 +297,33 @@ std::string fullName(const std::string& layer, const std::string& channel) {
   return layer.empty() ? channel : layer + "." + channel;
 }
 
+// A layer's floats in a narrower stored type, interleaved as they were (OpenEXR takes a
+// frame buffer in the file's own type). Half: to nearest, ties to even (Imath); Uint: to
+// the nearest whole number (ties to even), saturated, NaN to 0.
+std::vector<uint16_t> toHalfBits(const std::vector<float>& v) {
+  std::vector<uint16_t> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) out[i] = half(v[i]).bits();
+  return out;
+}
+std::vector<uint32_t> toUint(const std::vector<float>& v) {
+  std::vector<uint32_t> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    const float x = v[i];
+    out[i] = !(x > 0.f) ? 0u : x >= 4294967296.f ? 4294967295u : uint32_t(std::nearbyint(x));
+  }
+  return out;
+}
+
 }  // namespace
 
 void writeLayeredExr(const fs::path& path, int width, int height, const std::vector<ExrLayer>& layers,
-                     const Metadata& metadata) {
+                     const Metadata& metadata, const ExrWriteOptions& options) {
   if (width <= 0 || height <= 0)
     io::fail("cannot write EXR", path, "image size " + std::to_string(width) + "x" + std::to_string(height));
+  std::vector<std::vector<uint16_t>> halves;  // converted copies, alive until the write is done
+  std::vector<std::vector<uint32_t>> uints;
+  halves.reserve(layers.size());
+  uints.reserve(layers.size());
   std::vector<io::ExrSlice> slices;
   for (const ExrLayer& layer : layers) {
     const size_t nc = layer.channels.size();
@@ -234,14 +332,23 @@ void writeLayeredExr(const fs::path& path, int width, int height, const std::vec
       io::fail("cannot write EXR", path,
                "layer '" + layer.name + "' has " + std::to_string(layer.pixels.size()) + " floats, expected " +
                    std::to_string(size_t(width) * height * nc));
+    const char* base = reinterpret_cast<const char*>(layer.pixels.data());
+    size_t bytes = sizeof(float);
+    if (layer.type == ExrPixelType::Half) {
+      base = reinterpret_cast<const char*>(halves.emplace_back(toHalfBits(layer.pixels)).data());
+      bytes = sizeof(uint16_t);
+    } else if (layer.type == ExrPixelType::Uint) {
+      base = reinterpret_cast<const char*>(uints.emplace_back(toUint(layer.pixels)).data());
+      bytes = sizeof(uint32_t);
+    }
     for (size_t c = 0; c < nc; ++c) {
       if (layer.channels[c].empty() || layer.channels[c].find('.') != std::string::npos)
         io::fail("cannot write EXR", path, "bad channel name '" + layer.channels[c] + "' in layer '" + layer.name + "'");
-      slices.push_back({fullName(layer.name, layer.channels[c]), layer.pixels.data() + c, sizeof(float) * nc,
-                        sizeof(float) * nc * width});
+      slices.push_back({fullName(layer.name, layer.channels[c]), base + c * bytes, bytes * nc,
+                        bytes * nc * width, layer.type});
     }
   }
-  io::writeExr(path, width, height, slices, metadata);
+  io::writeExr(path, width, height, slices, metadata, {}, options);
 }
 
 ExrLayer readExrLayer(const fs::path& path, const std::string& layer, int* width, int* height, Metadata* metadata) {
@@ -256,6 +363,9 @@ ExrLayer readExrLayer(const fs::path& path, const std::string& layer, int* width
     return io::channelNameLess(exr.names[a].substr(skip), exr.names[b].substr(skip));
   });
   const size_t nc = order.size(), n = size_t(exr.width) * exr.height;
+  out.type = exr.types[0];
+  for (ExrPixelType t : exr.types)
+    if (t != out.type) out.type = ExrPixelType::Float;
   out.pixels.resize(n * nc);
   for (size_t c = 0; c < nc; ++c) {
     out.channels.push_back(exr.names[order[c]].substr(skip));

@@ -1,5 +1,5 @@
-// OpenEXR plumbing shared by the image, plate and volume writers: 32-bit float scanline
-// files with ZIP compression and string metadata, read back bit-exactly.
+// OpenEXR plumbing shared by the image, plate and volume writers: scanline files of float,
+// half or uint channels, with string metadata, read back as floats.
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -18,22 +18,25 @@ std::vector<std::string> imageChannelNames(int channels);
 /// Orders channel names within a layer: R, G, B, Y, A first, then the rest by name.
 bool channelNameLess(const std::string& a, const std::string& b);
 
-/// One channel to write: float texel (x, y) at base + x*xStride + y*yStride bytes, y = 0 the
-/// TOP row of the file.
+/// One channel to write: texel (x, y) of `type` (float, uint16_t bits of a half, uint32_t) at
+/// base + x*xStride + y*yStride bytes, y = 0 the TOP row of the file; stored as `type`.
 struct ExrSlice {
   std::string name;
-  const float* base;
+  const void* base;
   size_t xStride, yStride;
+  ExrPixelType type = ExrPixelType::Float;
 };
-/// Writes a 32-bit float, ZIP-compressed scanline EXR through atomicWrite. `metadata` becomes
-/// string attributes; `own` too, after it (the writer's own keys win over the user's).
+/// Writes a scanline EXR through atomicWrite, compressed and threaded as `options` say.
+/// `metadata` becomes string attributes; `own` too, after it (the writer's own keys win
+/// over the user's).
 void writeExr(const std::filesystem::path& target, int width, int height, const std::vector<ExrSlice>& slices,
-              const Metadata& metadata, const Metadata& own = {});
+              const Metadata& metadata, const Metadata& own = {}, const ExrWriteOptions& options = {});
 
 /// The channels of an EXR that a selector picked, as float planes (y = 0 the top row).
 struct ExrPlanes {
   int width = 0, height = 0;
   std::vector<std::string> names;        ///< full channel names, in file (name) order
+  std::vector<ExrPixelType> types;       ///< each channel's type in the file, same order
   std::vector<std::vector<float>> planes;  ///< width*height floats each, same order as names
   Metadata metadata;                     ///< every string attribute of the header
 };

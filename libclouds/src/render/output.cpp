@@ -63,23 +63,110 @@ Image8 compositePreview(const Scene& scene, const Plate& plate) {
   return out;
 }
 
-void writePlateExr(const std::filesystem::path& path, const Scene& scene, const Plate& plate) {
-  writePlateExr(path, scene, Plate(plate));
+PlateLayers PlateLayers::all() {
+  PlateLayers l;
+  l.samples = true;
+  return l;
 }
 
-void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&& plate) {
-  const size_t n = size_t(plate.width) * plate.height;
-  std::vector<ExrLayer> layers(4);
-  layers[1] = {"transmittance", {"Y"}, std::move(plate.volumeAlpha)};
-  for (size_t i = 0; i < n; ++i) layers[1].pixels[i] = 1.f - layers[1].pixels[i];
-  layers[0] = {"", {"R", "G", "B", "A"}, std::move(plate.rgba)};
-  layers[2] = {"cloud_distance", {"Z"}, std::move(plate.cloudDistance)};
-  layers[3] = {"samples", {"Y"}, std::move(plate.samples)};
-  if (!plate.beauty.empty()) {
-    layers.push_back({"beauty", {"R", "G", "B", "A"}, std::move(plate.beauty)});
-    layers.push_back({"depth", {"Z"}, std::move(plate.depth)});
-    layers.push_back({"cloud_shadow", {"Y"}, std::move(plate.cloudShadow)});
+PlateLayers PlateLayers::none() { return {false, false, false, false, false, false, false}; }
+
+namespace {
+
+// Each layer's name (its layer name in the file, "rgba" for the main one), flag and buffer.
+struct LayerName {
+  const char* name;
+  bool PlateLayers::*flag;
+  std::vector<float> Plate::*buffer;
+};
+constexpr LayerName kLayerNames[] = {{"rgba", &PlateLayers::rgba, &Plate::rgba},
+                                     {"transmittance", &PlateLayers::transmittance, &Plate::volumeAlpha},
+                                     {"cloud_distance", &PlateLayers::cloudDistance, &Plate::cloudDistance},
+                                     {"samples", &PlateLayers::samples, &Plate::samples},
+                                     {"beauty", &PlateLayers::beauty, &Plate::beauty},
+                                     {"depth", &PlateLayers::depth, &Plate::depth},
+                                     {"cloud_shadow", &PlateLayers::cloudShadow, &Plate::cloudShadow}};
+
+}  // namespace
+
+PlateLayers parsePlateLayers(const std::string& list) {
+  auto bad = [&](const std::string& why) {
+    std::string valid = "all, default, none";
+    for (const LayerName& l : kLayerNames) valid += std::string(", ") + l.name;
+    throw Error("layer list '" + list + "': " + why + " (expected comma-separated names of " + valid + ")");
+  };
+  if (list == "none") {
+    PlateLayers rgbaOnly = PlateLayers::none();
+    rgbaOnly.rgba = true;
+    return rgbaOnly;
   }
+  PlateLayers out = PlateLayers::none();
+  size_t begin = 0;
+  while (true) {
+    const size_t end = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, end - begin);
+    if (name.empty()) bad("empty name");
+    if (name == "none") bad("'none' stands alone");
+    if (name == "all") {
+      out = PlateLayers::all();
+    } else if (name == "default") {
+      const PlateLayers d;
+      for (const LayerName& l : kLayerNames) out.*l.flag = out.*l.flag || d.*l.flag;
+    } else {
+      const LayerName* found = nullptr;
+      for (const LayerName& l : kLayerNames)
+        if (name == l.name) found = &l;
+      if (!found) bad("unknown layer '" + name + "'");
+      out.*found->flag = true;
+    }
+    if (end == list.size()) return out;
+    begin = end + 1;
+  }
+}
+
+namespace {
+
+// The selected layers' buffers of `plate`: moved out of a Plate&&, copied from a const Plate&
+// (so that a write from a const plate copies only what it writes).
+template <class P>
+Plate selectedBuffers(P&& plate, const PlateLayers& l) {
+  Plate b;
+  for (const LayerName& layer : kLayerNames)
+    if (l.*layer.flag) b.*layer.buffer = std::forward<P>(plate).*layer.buffer;
+  return b;
+}
+
+// Writes the selected layers, taking their pixels from `b` (selectedBuffers) and the rest
+// from `plate`; `terrain`: the plate has the terrain's layers.
+void writeLayers(const std::filesystem::path& path, const Scene& scene, const Plate& plate, Plate&& b, bool terrain,
+                 const PlateExrOptions& options) {
+  const PlateLayers& l = options.layers;
+  const size_t n = size_t(plate.width) * plate.height;
+  std::vector<ExrLayer> layers;
+  if (l.rgba) layers.push_back({"", {"R", "G", "B", "A"}, std::move(b.rgba)});
+  if (l.transmittance) {
+    // HALF: a matte in [0, 1] needs no more than half's 11 bits (steps of 2^-11 near 1,
+    // finer below), far finer than any display or keyer resolves, at half the bytes.
+    layers.push_back({"transmittance", {"Y"}, std::move(b.volumeAlpha), ExrPixelType::Half});
+    std::vector<float>& t = layers.back().pixels;
+    for (size_t i = 0; i < n && i < t.size(); ++i) t[i] = 1.f - t[i];
+  }
+  if (l.cloudDistance) layers.push_back({"cloud_distance", {"Z"}, std::move(b.cloudDistance)});
+  if (l.samples) {
+    // One frame's counts are whole numbers: UINT says so and stores them exactly. Over
+    // several frames the plate holds their mean, a multiple of 1/frames that rounding
+    // would coarsen where the heat map matters (a few samples per pixel): FLOAT keeps it.
+    const int frames = scene.clouds.temporal ? scene.clouds.frames : 1;
+    layers.push_back({"samples", {"Y"}, std::move(b.samples), frames == 1 ? ExrPixelType::Uint : ExrPixelType::Float});
+  }
+  if (terrain) {
+    if (l.beauty) layers.push_back({"beauty", {"R", "G", "B", "A"}, std::move(b.beauty)});
+    if (l.depth) layers.push_back({"depth", {"Z"}, std::move(b.depth)});
+    if (l.cloudShadow) layers.push_back({"cloud_shadow", {"Y"}, std::move(b.cloudShadow), ExrPixelType::Half});
+  }
+  if (layers.empty())
+    throw Error("cannot write '" + path.string() + "': no layer selected that the plate has" +
+                (terrain ? "" : " (beauty, depth and cloud_shadow need a terrain)"));
   std::ostringstream secs;
   secs << plate.renderSeconds;
   Metadata meta{{"libclouds:scene", sceneToJson(scene)},
@@ -87,7 +174,21 @@ void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&
                 {"libclouds:density_samples", std::to_string(int64_t(plate.densitySamples))},
                 {"libclouds:premultiplied", "true"},
                 {"software", "libclouds 0.1"}};
-  writeLayeredExr(path, plate.width, plate.height, layers, meta);
+  writeLayeredExr(path, plate.width, plate.height, layers, meta, {options.compression, options.threads});
+}
+
+}  // namespace
+
+void writePlateExr(const std::filesystem::path& path, const Scene& scene, const Plate& plate,
+                   const PlateExrOptions& options) {
+  writeLayers(path, scene, plate, selectedBuffers(plate, options.layers), !plate.beauty.empty(), options);
+}
+
+void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&& plate,
+                   const PlateExrOptions& options) {
+  const bool terrain = !plate.beauty.empty();
+  Plate buffers = selectedBuffers(std::move(plate), options.layers);
+  writeLayers(path, scene, plate, std::move(buffers), terrain, options);
 }
 
 }  // namespace clouds
