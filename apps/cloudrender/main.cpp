@@ -119,6 +119,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   app.add_option("--isa", isa, "kernel instruction set (the result does not depend on it)")
       ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
+  std::string compression = clouds::exrCompressionName(clouds::PlateExrOptions{}.compression), aovs = "default";
+  app.add_option("--compression", compression,
+                 "EXR compression: zip, zips, piz, rle, none (lossless), b44 (lossy on the HALF layers), dwaa (lossy: "
+                 "rounds R, G, B and the Y mattes to half and quantises them; not for a reference plate)")
+      ->capture_default_str();
+  app.add_option("--aovs", aovs,
+                 "EXR layers, comma-separated: rgba, transmittance, cloud_distance, samples, beauty, depth, "
+                 "cloud_shadow, all, default (all but samples), none (the main RGBA only)")
+      ->capture_default_str();
   app.add_option("--time", timeS, "time in seconds for the winds (overrides time_s)");
   app.add_option("--seed", seed, "jitter sequence seed (overrides clouds.seed)");
   app.add_option("--range", rangeText,
@@ -145,6 +154,18 @@ int main(int argc, char** argv) {
 
   bool dumped = false;
   try {
+    // parsed before anything is read or written: a bad value fails at once and leaves no file
+    auto parsed = [](const char* flag, auto parse) {
+      try {
+        return parse();
+      } catch (const clouds::Error& e) {
+        throw clouds::Error(std::string(flag) + ": " + e.what());
+      }
+    };
+    clouds::PlateExrOptions exrOptions;
+    exrOptions.threads = threads;
+    exrOptions.compression = parsed("--compression", [&] { return clouds::parseExrCompression(compression); });
+    exrOptions.layers = parsed("--aovs", [&] { return clouds::parsePlateLayers(aovs); });
     const auto t0 = std::chrono::steady_clock::now();
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
     if (width) scene.width = *width;
@@ -267,8 +288,8 @@ int main(int argc, char** argv) {
       const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
       const clouds::RenderTimings timings = plate.timings;
       const std::string kernel = plate.kernel;
-      if (sequence) clouds::writePlateExr(out, frame, plate);
-      else clouds::writePlateExr(out, frame, std::move(plate));
+      if (sequence) clouds::writePlateExr(out, frame, plate, exrOptions);
+      else clouds::writePlateExr(out, frame, std::move(plate), exrOptions);
       if (!previewOut.empty()) {
         try {
           clouds::writePng(previewOut, preview);

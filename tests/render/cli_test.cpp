@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,9 @@
 #include <string>
 #include <unistd.h>
 
+#include "clouds/error.h"
 #include "clouds/gpu_port.h"
+#include "clouds/image_io.h"
 #include "clouds/scene.h"
 
 #ifdef CLOUDS_CLOUDRENDER
@@ -191,6 +194,88 @@ TEST_F(CloudrenderCli, NeedsAnOutputOrADump) {
   ProcessResult r = run("--width 8 --height 8");
   EXPECT_NE(exitStatus(r), 0) << r.output;
   EXPECT_NE(r.output.find("--output"), std::string::npos) << r.output;
+  EXPECT_TRUE(dirHasOnly({}));
+}
+
+// --- --aovs and --compression ---
+
+namespace {
+
+// The compression byte of an EXR header (attribute "compression" of type "compression"):
+// read from the file's bytes, not through OpenEXR or libclouds.
+int exrCompressionByte(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string key("compression\0compression\0\x01\0\0\0", 28);
+  const size_t at = bytes.find(key);
+  return at == std::string::npos ? -1 : int(uint8_t(bytes[at + key.size()]));
+}
+
+// Whether the file has the layer (readExrLayer refuses one it lacks).
+bool hasLayer(const fs::path& p, const std::string& layer) {
+  try {
+    (void)clouds::readExrLayer(p, layer, nullptr, nullptr);
+    return true;
+  } catch (const clouds::Error&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+TEST_F(CloudrenderCli, AovsAndCompressionChooseTheLayersAndTheMethod) {
+  const std::string tiny = "--width 32 --height 18 --steps 8 -q ";
+  ProcessResult r = run(tiny + "--aovs rgba,samples --compression piz -o " + (dir / "p.exr").string());
+  ASSERT_EQ(exitStatus(r), 0) << r.output;
+  EXPECT_EQ(exrCompressionByte(dir / "p.exr"), 4);  // PIZ_COMPRESSION
+  EXPECT_EQ(clouds::readExrLayer(dir / "p.exr", "", nullptr, nullptr).type, clouds::ExrPixelType::Float);
+  const clouds::ExrLayer samples = clouds::readExrLayer(dir / "p.exr", "samples", nullptr, nullptr);
+  EXPECT_EQ(samples.type, clouds::ExrPixelType::Uint);  // one frame: the counts
+  for (float v : samples.pixels) ASSERT_EQ(v, std::nearbyint(v));
+  EXPECT_FALSE(hasLayer(dir / "p.exr", "transmittance"));
+  EXPECT_FALSE(hasLayer(dir / "p.exr", "cloud_distance"));
+  // The defaults: a lossless compression, the compositor's layers, no sample counts.
+  r = run(tiny + "-o " + (dir / "d.exr").string());
+  ASSERT_EQ(exitStatus(r), 0) << r.output;
+  const int byte = exrCompressionByte(dir / "d.exr");
+  EXPECT_TRUE(byte >= 0 && byte <= 4) << byte;  // none, rle, zips, zip or piz
+  EXPECT_EQ(clouds::readExrLayer(dir / "d.exr", "transmittance", nullptr, nullptr).type, clouds::ExrPixelType::Half);
+  EXPECT_TRUE(hasLayer(dir / "d.exr", "cloud_distance"));
+  EXPECT_FALSE(hasLayer(dir / "d.exr", "samples"));
+  // The same main layer whatever the compression and thread count (lossless ones), and an
+  // --aovs none file is that layer alone.
+  const clouds::ExrLayer main = clouds::readExrLayer(dir / "d.exr", "", nullptr, nullptr);
+  for (const char* c : {"none", "rle", "zips", "zip", "piz"}) {
+    SCOPED_TRACE(c);
+    r = run(tiny + "--aovs none --threads 1 --compression " + std::string(c) + " -o " + (dir / "c.exr").string());
+    ASSERT_EQ(exitStatus(r), 0) << r.output;
+    EXPECT_EQ(clouds::readExrLayer(dir / "c.exr", "", nullptr, nullptr).pixels, main.pixels);
+    EXPECT_FALSE(hasLayer(dir / "c.exr", "transmittance"));
+  }
+  // DWAA is lossy on the main layer.
+  r = run(tiny + "--compression dwaa -o " + (dir / "w.exr").string());
+  ASSERT_EQ(exitStatus(r), 0) << r.output;
+  EXPECT_EQ(exrCompressionByte(dir / "w.exr"), 8);  // DWAA_COMPRESSION
+  EXPECT_NE(clouds::readExrLayer(dir / "w.exr", "", nullptr, nullptr).pixels, main.pixels);
+}
+
+TEST_F(CloudrenderCli, BadAovsOrCompressionIsAnErrorAndNoFile) {
+  const std::string out = " -o " + (dir / "p.exr").string() + " --preview " + (dir / "p.png").string();
+  ProcessResult r = run("--width 8 --height 8 --steps 4 -q --compression lzw" + out);
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find("--compression: unknown EXR compression 'lzw'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("piz"), std::string::npos) << r.output;  // the valid names
+  r = run("--width 8 --height 8 --steps 4 -q --aovs rgba,alpha" + out);
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find("--aovs: layer list 'rgba,alpha': unknown layer 'alpha'"), std::string::npos) << r.output;
+  r = run("--width 8 --height 8 --steps 4 -q --aovs rgba," + out);
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find("--aovs"), std::string::npos) << r.output;
+  // terrain layers only, of a scene without a terrain: nothing to write
+  r = run("--width 8 --height 8 --steps 4 -q --aovs beauty,depth" + out);
+  EXPECT_EQ(exitStatus(r), 1) << r.output;
+  EXPECT_NE(r.output.find((dir / "p.exr").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("need a terrain"), std::string::npos) << r.output;
   EXPECT_TRUE(dirHasOnly({}));
 }
 
