@@ -43,3 +43,22 @@ add_test(NAME consumer.find_package
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 300)
 endif()
+
+# The render farm (docs/FARM.md): tools/cloudfarm's plan, scripts and resubmission with stand-ins
+# for Slurm's commands, then the same on a real one-node Slurm that the test starts and stops
+# itself (exit 77, a skip, where Slurm or munge cannot be installed or started here).
+find_package(Python3 COMPONENTS Interpreter)
+if(TARGET cloudrender AND TARGET cloudcheck AND Python3_Interpreter_FOUND)
+  add_test(NAME farm.cloudfarm
+    COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/farm/cloudfarm_test.py $<TARGET_FILE:cloudrender>)
+  set(_stitch "")
+  if(TARGET cloudstitch)
+    set(_stitch $<TARGET_FILE:cloudstitch>)
+  endif()
+  add_test(NAME farm.slurm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_test.sh $<TARGET_FILE:cloudrender> $<TARGET_FILE:cloudcheck> ${_stitch})
+  # TIMEOUT: the farm itself takes under 30 s and ends itself at 100 s; the rest is a first
+  # run's apt-get install of the daemons
+  set_tests_properties(farm.cloudfarm PROPERTIES LABELS farm TIMEOUT 120)
+  set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
