@@ -44,9 +44,12 @@ add_test(NAME consumer.find_package
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 300)
 endif()
 
-# The render farm (docs/FARM.md): tools/cloudfarm's plan, scripts and resubmission with stand-ins
-# for Slurm's commands, then the same on a real one-node Slurm that the test starts and stops
-# itself (exit 77, a skip, where Slurm or munge cannot be installed or started here).
+# The faults a render farm has, on cloudrender's output (killed, concurrent, unwritable, full
+# disk; tests/farm/fault_test.cpp). Then tools/cloudfarm (docs/FARM.md): its plan, scripts and
+# resubmission with stand-ins for Slurm's commands, and the same on a real one-node Slurm that
+# the test starts and stops itself (exit 77, a skip, where Slurm or munge cannot be installed or
+# started here).
+clouds_test_area(farm)
 find_package(Python3 COMPONENTS Interpreter)
 if(TARGET cloudrender AND TARGET cloudcheck AND Python3_Interpreter_FOUND)
   add_test(NAME farm.cloudfarm
