@@ -13,7 +13,7 @@ function(clouds_test_area area)
     CLOUDS_SEED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/seed-assets"
     CLOUDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CLOUDS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  foreach(_app cloudrender noisebake cloudcheck)
+  foreach(_app cloudrender noisebake cloudcheck cloudstitch)
     if(TARGET ${_app})
       string(TOUPPER ${_app} _APP)
       target_compile_definitions(clouds_tests_${area} PRIVATE CLOUDS_${_APP}="$<TARGET_FILE:${_app}>")

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   std::optional<float> timeS;
   std::optional<uint32_t> seed;
   int threads = 0, tile = 16;
-  std::string isa = "auto", rangeText, blendText;
+  std::string isa = "auto", rangeText, blendText, cropText;
   double fps = 24;
   bool quiet = false, skipExisting = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
   app.add_option("--fps", fps, "frames per second of --range")->capture_default_str();
   app.add_option("--blend-range", blendText,
                  "with --range: weather.blend follows the frames, 0 at FIRST to 1 at LAST (towards weather.next_seed)");
+  app.add_option("--crop", cropText,
+                 "render only the pixel box X0,Y0,X1,Y1 ([X0, X1) x [Y0, Y1), row 0 = top), written as the EXR's data "
+                 "window of the whole frame: its pixels have the whole frame's bits (paste the parts with cloudstitch)");
   app.add_flag("--skip-existing", skipExisting, "with --range: leave frames whose plate (and preview) is already there");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
   app.footer(
@@ -229,6 +232,18 @@ int main(int argc, char** argv) {
     }
     const cloudrender::FrameRange blendRange =
         blendText.empty() ? cloudrender::FrameRange{} : cloudrender::parseFrameRange(blendText, "--blend-range");
+    clouds::RenderOptions::PixelBox crop;
+    if (!cropText.empty()) {
+      int v[4];
+      char tail = 0;
+      if (std::sscanf(cropText.c_str(), "%d,%d,%d,%d%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4)
+        throw clouds::Error("--crop: expected X0,Y0,X1,Y1 (pixels, row 0 = top), got \"" + cropText + "\"");
+      crop = {v[0], v[1], v[2], v[3]};
+      if (crop.empty() || crop.x0 < 0 || crop.y0 < 0 || crop.x1 > scene.width || crop.y1 > scene.height)
+        throw clouds::Error("--crop: " + cropText + " is not a box inside the " + std::to_string(scene.width) + "x" +
+                            std::to_string(scene.height) + " frame");
+      if (!previewPath.empty()) throw clouds::Error("--crop: a preview is of a whole frame; render the preview without --crop");
+    }
     const clouds::Scene base = scene;
     auto frameScene = [&](int n) {
       clouds::Scene s = base;
@@ -250,7 +265,7 @@ int main(int argc, char** argv) {
       try {
         int w = 0, h = 0;
         clouds::readExrLayer(outputOf(n), "", &w, &h);
-        return w == base.width && h == base.height;
+        return crop.empty() ? w == base.width && h == base.height : w == crop.x1 - crop.x0 && h == crop.y1 - crop.y0;
       } catch (const clouds::Error&) {
         return false;
       }
@@ -280,6 +295,7 @@ int main(int argc, char** argv) {
       opt.tileSize = tile;
       opt.isa = clouds::parseIsa(isa);
       opt.progress = [&](float f) { bar("render", f); };
+      opt.crop = crop;
       clouds::renderPlate(frame, *textures, plate, opt);
 
       // the preview first: the EXR writer then copies the plate's buffers, which the next frame reuses

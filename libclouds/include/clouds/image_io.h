@@ -91,7 +91,24 @@ struct ExrWriteOptions {
   /// Threads that compress the file's line blocks (OpenEXR's process-wide pool, which a
   /// write grows to this and never shrinks); 0: one per core.
   int threads = 0;
+  /// A part of a larger frame: the pixels are the data window [originX, originX + width) x
+  /// [originY, originY + height) of a displayWidth x displayHeight display window (row 0 =
+  /// top). displayWidth 0: the whole frame, data window = display window.
+  int originX = 0, originY = 0;
+  int displayWidth = 0, displayHeight = 0;
 };
+
+/// Where an EXR's pixels lie in its frame (its data window in its display window).
+struct ExrWindow {
+  int x0 = 0, y0 = 0, width = 0, height = 0;  ///< the data window
+  int displayWidth = 0, displayHeight = 0;    ///< the display window, from (0, 0)
+};
+/// The windows of an EXR (header only). Throws clouds::Error naming the file.
+ExrWindow readExrWindow(const std::filesystem::path& path);
+/// Every layer of an EXR (channels grouped by the name before their last '.'; "" the main
+/// one), each as readExrLayer gives it, in name order; `window` and `metadata` if asked.
+std::vector<ExrLayer> readExrLayers(const std::filesystem::path& path, ExrWindow* window = nullptr,
+                                    Metadata* metadata = nullptr);
 
 /// Write a multi-layer scanline EXR (each layer in its type; ZIP unless `options` say
 /// otherwise), layer.channel naming, with metadata.

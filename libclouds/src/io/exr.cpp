@@ -121,15 +121,26 @@ void writeExr(const fs::path& target, int width, int height, const std::vector<E
     fail("cannot write EXR", target, "image size " + std::to_string(width) + "x" + std::to_string(height));
   if (slices.empty()) fail("cannot write EXR", target, "no channels");
   if (options.threads < 0) fail("cannot write EXR", target, "thread count " + std::to_string(options.threads));
-  Imf::Header header(width, height);
+  // a part of a frame: its data window inside the frame's display window
+  const int dispW = options.displayWidth > 0 ? options.displayWidth : width;
+  const int dispH = options.displayWidth > 0 ? options.displayHeight : height;
+  const int ox = options.displayWidth > 0 ? options.originX : 0, oy = options.displayWidth > 0 ? options.originY : 0;
+  if (ox < 0 || oy < 0 || ox + width > dispW || oy + height > dispH)
+    fail("cannot write EXR", target,
+         "data window " + std::to_string(width) + "x" + std::to_string(height) + " at (" + std::to_string(ox) + ", " +
+             std::to_string(oy) + ") is not inside the " + std::to_string(dispW) + "x" + std::to_string(dispH) +
+             " display window");
+  const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(dispW - 1, dispH - 1));
+  const Imath::Box2i data(Imath::V2i(ox, oy), Imath::V2i(ox + width - 1, oy + height - 1));
+  Imf::Header header(display, data);
   header.compression() = imfCompression(options.compression);
   Imf::FrameBuffer frame;
   for (const ExrSlice& s : slices) {
     if (s.name.empty() || header.channels().findChannel(s.name))
       fail("cannot write EXR", target, "empty or duplicate channel name '" + s.name + "'");
     header.channels().insert(s.name, Imf::Channel(imfType(s.type)));
-    frame.insert(s.name, Imf::Slice(imfType(s.type), static_cast<char*>(const_cast<void*>(s.base)), s.xStride,
-                                    s.yStride));
+    // (Slice::Make offsets the base so that the data window's first pixel is at s.base)
+    frame.insert(s.name, Imf::Slice::Make(imfType(s.type), s.base, data, s.xStride, s.yStride));
   }
   const Imf::Header plain = header;  // before any metadata: what is reserved
   for (const Metadata* md : {&metadata, &own})
@@ -180,7 +191,7 @@ ExrPlanes readExr(const fs::path& path, const std::function<bool(const std::stri
   const double fileBytes = double(fs::file_size(path, ec));
   ExrPlanes out;
   try {
-    Imf::InputFile file(path.c_str());
+    Imf::InputFile file(path.c_str(), exrFileThreads(0));  // decompressed on every core, as written
     // A file cut short has chunks missing from its offset table: refuse it outright rather
     // than return the rows that happen to be there.
     if (!file.isComplete()) fail("cannot read EXR", path, "truncated or incomplete file");
@@ -351,27 +362,68 @@ void writeLayeredExr(const fs::path& path, int width, int height, const std::vec
   io::writeExr(path, width, height, slices, metadata, {}, options);
 }
 
-ExrLayer readExrLayer(const fs::path& path, const std::string& layer, int* width, int* height, Metadata* metadata) {
-  io::ExrPlanes exr = io::readExr(path, [&](const std::string& n) { return layerOf(n) == layer; });
-  if (exr.names.empty()) io::fail("cannot read EXR", path, "no layer '" + layer + "'");
+ExrWindow readExrWindow(const fs::path& path) {
+  (void)io::readFileHead(path, 4);
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow(), disp = file.header().displayWindow();
+    ExrWindow w;
+    w.x0 = dw.min.x - disp.min.x, w.y0 = dw.min.y - disp.min.y;
+    w.width = dw.max.x - dw.min.x + 1, w.height = dw.max.y - dw.min.y + 1;
+    w.displayWidth = disp.max.x - disp.min.x + 1, w.displayHeight = disp.max.y - disp.min.y + 1;
+    return w;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    io::fail("cannot read EXR", path, e.what());
+  }
+}
+
+namespace {
+
+/// Layer `layer` of what readExr read: its channels in readExrLayer's order, interleaved.
+ExrLayer layerOfPlanes(const io::ExrPlanes& exr, const std::string& layer) {
   ExrLayer out;
   out.name = layer;
-  std::vector<size_t> order(exr.names.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<size_t> order;
+  for (size_t i = 0; i < exr.names.size(); ++i)
+    if (layerOf(exr.names[i]) == layer) order.push_back(i);
   const size_t skip = layer.empty() ? 0 : layer.size() + 1;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     return io::channelNameLess(exr.names[a].substr(skip), exr.names[b].substr(skip));
   });
   const size_t nc = order.size(), n = size_t(exr.width) * exr.height;
-  out.type = exr.types[0];
-  for (ExrPixelType t : exr.types)
-    if (t != out.type) out.type = ExrPixelType::Float;
+  out.type = exr.types[order[0]];
+  for (size_t i : order)
+    if (exr.types[i] != out.type) out.type = ExrPixelType::Float;
   out.pixels.resize(n * nc);
   for (size_t c = 0; c < nc; ++c) {
     out.channels.push_back(exr.names[order[c]].substr(skip));
     const std::vector<float>& plane = exr.planes[order[c]];
     for (size_t i = 0; i < n; ++i) out.pixels[i * nc + c] = plane[i];
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ExrLayer> readExrLayers(const fs::path& path, ExrWindow* window, Metadata* metadata) {
+  if (window) *window = readExrWindow(path);
+  io::ExrPlanes exr = io::readExr(path, [](const std::string&) { return true; });
+  std::vector<std::string> layers;
+  for (const std::string& n : exr.names) layers.push_back(layerOf(n));
+  std::sort(layers.begin(), layers.end());
+  layers.erase(std::unique(layers.begin(), layers.end()), layers.end());
+  std::vector<ExrLayer> out;
+  for (const std::string& l : layers) out.push_back(layerOfPlanes(exr, l));
+  if (metadata) *metadata = std::move(exr.metadata);
+  return out;
+}
+
+ExrLayer readExrLayer(const fs::path& path, const std::string& layer, int* width, int* height, Metadata* metadata) {
+  io::ExrPlanes exr = io::readExr(path, [&](const std::string& n) { return layerOf(n) == layer; });
+  if (exr.names.empty()) io::fail("cannot read EXR", path, "no layer '" + layer + "'");
+  ExrLayer out = layerOfPlanes(exr, layer);
   if (width) *width = exr.width;
   if (height) *height = exr.height;
   if (metadata) *metadata = std::move(exr.metadata);

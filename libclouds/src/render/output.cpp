@@ -174,7 +174,15 @@ void writeLayers(const std::filesystem::path& path, const Scene& scene, const Pl
                 {"libclouds:density_samples", std::to_string(int64_t(plate.densitySamples))},
                 {"libclouds:premultiplied", "true"},
                 {"software", "libclouds 0.1"}};
-  writeLayeredExr(path, plate.width, plate.height, layers, meta, {options.compression, options.threads});
+  ExrWriteOptions w;
+  w.compression = options.compression;
+  w.threads = options.threads;
+  if (plate.displayWidth > 0 && (plate.displayWidth != plate.width || plate.displayHeight != plate.height)) {
+    // a crop: its box as the data window of the whole frame's display window
+    w.originX = plate.x0, w.originY = plate.y0;
+    w.displayWidth = plate.displayWidth, w.displayHeight = plate.displayHeight;
+  }
+  writeLayeredExr(path, plate.width, plate.height, layers, meta, w);
 }
 
 }  // namespace
