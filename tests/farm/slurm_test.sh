@@ -11,7 +11,8 @@ set -euo pipefail
 render=$(realpath "$1")
 check=$(realpath "$2")
 stitch=${3:+$(realpath "$3")}
-farm="$(cd "$(dirname "$0")/../.." && pwd)/tools/cloudfarm"
+here=$(cd "$(dirname "$0")" && pwd)
+farm="$here/../../tools/cloudfarm"
 budget=${FARM_TEST_BUDGET:-100}  # seconds for everything after the install; ctest's TIMEOUT is above it
 t0=$EPOCHREALTIME
 
@@ -127,6 +128,8 @@ TaskPlugin=task/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_CPU
 SchedulerType=sched/builtin
+# schedule at once: the default batch_sched_delay (3 s) would pace these 0.1 s jobs
+SchedulerParameters=batch_sched_delay=0
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 MpiDefault=none
@@ -149,18 +152,21 @@ done
 log "Slurm up: slurmctld :$ctld_port, slurmd :$slurmd_port, node farm0 ($node_hw)"
 
 # --- helpers
-wait_queue() {  # until no job is queued or running, then every job must have COMPLETED
-  while [ -n "$(squeue -h)" ]; do sleep 0.2; done
-  local bad
-  bad=$(scontrol show job -o | grep -v 'JobState=COMPLETED' | grep -o 'JobId=[0-9]*.*JobState=[A-Z_]*' | cut -c1-200 || true)
-  [ -z "$bad" ] || fail "jobs that did not complete: $bad"
+wait_jobs() {  # until no job is queued or running; then every task of the jobs named must have COMPLETED
+  while [ -n "$(squeue -h)" ]; do sleep 0.1; done
+  local id bad
+  for id in "$@"; do
+    bad=$(scontrol show job -o "$id" | grep -v 'JobState=COMPLETED' | grep -o 'JobId=[0-9]*.*JobState=[A-Z_]*' | cut -c1-200 || true)
+    [ -z "$bad" ] || fail "tasks of job $id that did not complete: $bad"
+  done
 }
-same() {  # the same pixels in every channel, and cloudcheck's word for it on the main RGBA
+job_of() { sed -n 's/.*submitted job \([0-9]*\).*/\1/p' <<<"$1"; }
+stitch_of() { sed -n 's/.*stitch job \([0-9]*\).*/\1/p' <<<"$1"; }
+same() {  # cloudcheck's word for the main RGBA, and every channel's bits (exr_same.py)
   local out
   out=$("$check" "$1" "$2" --no-ensemble -q 2>&1) || fail "cloudcheck $1 $2: $out"
   grep -q identical <<<"$out" || fail "$2 is not $1 bit for bit: $out"
-  oiiotool "$1" "$2" --fail 0 --failpercent 0 --hardfail 0 --diff >/dev/null 2>&1 ||
-    fail "$2 differs from $1 in some channel: $(oiiotool "$1" "$2" --fail 0 --diff 2>&1 | tail -n 4)"
+  out=$(python3 "$here/exr_same.py" "$1" "$2" 2>&1) || fail "$2 differs from $1 in some channel: $out"
 }
 small=(--width 64 --height 36 --steps 32)
 cd "$work"
@@ -172,7 +178,7 @@ submitted=$("$farm" --cloudrender "$render" --range 1-6 --chunk 2 --throttle 2 -
   -o seq/plate.####.exr --preview seq/plate.####.png -- "${small[@]}")
 echo "$submitted"
 grep -q "array 0-2%2: 3 tasks" <<<"$submitted" || fail "expected a 3-task array throttled to 2: $submitted"
-wait_queue
+wait_jobs "$(job_of "$submitted")"
 log "sequence: 3 array tasks done"
 for n in 1 2 3 4 5 6; do
   f=$(printf 'plate.%04d' "$n")
@@ -194,7 +200,7 @@ echo "$again"
 grep -q "array 0,2%2: 2 of 3 tasks" <<<"$again" || fail "--resubmit should submit indices 0 and 2 only: $again"
 grep -q "temporary .*plate.0004.exr.tmp-99999" <<<"$again" || fail "--resubmit did not report the stale temporary"
 [ ! -e seq/plate.0004.exr.tmp-99999 ] || fail "the stale temporary is still there"
-wait_queue
+wait_jobs "$(job_of "$again")"
 for n in 1 2 3 4 5 6; do same "ref/$(printf 'plate.%04d' "$n").exr" "seq/$(printf 'plate.%04d' "$n").exr"; done
 [ "$(stat -c %Y seq/plate.0003.exr)" = "$(date -d 2001-01-01 +%s)" ] || fail "frame 3 was rendered again"
 grep -qh "frame 2 exists, skipped" seq/farm/plate/logs/* || fail "the rerun of index 0 did not skip frame 2"
@@ -203,6 +209,30 @@ nothing=$("$farm" --cloudrender "$render" --range 1-6 --chunk 2 -o seq/plate.###
 grep -q "nothing to submit" <<<"$nothing" || fail "a complete set resubmitted something: $nothing"
 log "resubmit: indices 0,2 only, the stale temporary removed, 6 frames identical again"
 
+# --- a task cancelled in the middle of its frames (as a preempted or timed-out one is: SIGTERM,
+# which cloudrender does not catch), then --resubmit: small frames 0.4 s apart on one thread
+# (8 jittered frames each), the cancel once the first is there
+big=(--width 192 --height 108 --downsample 1 --steps 128 --frames 8)
+"$render" "${big[@]}" -q --range 1-6 -o ref/big.####.exr >/dev/null
+cancelled=$("$farm" --cloudrender "$render" --range 1-6 --chunk 6 --cpus-per-task 1 -o cancel/big.####.exr -- "${big[@]}")
+until [ -e cancel/big.0001.exr ]; do sleep 0.02; done
+scancel "$(job_of "$cancelled")"
+wait_jobs
+state=$(scontrol show job -o "$(job_of "$cancelled")" | grep -o 'JobState=[A-Z]*')
+[ "$state" = JobState=CANCELLED ] || fail "the task was not cancelled mid-range ($state)"
+[ ! -e cancel/big.0006.exr ] || fail "the task finished all its frames before the cancel"
+for f in cancel/big.*.exr; do same "ref/${f#cancel/}" "$f"; done
+left=$(ls cancel | grep -c 'tmp-' || true)
+again=$("$farm" --cloudrender "$render" --range 1-6 --chunk 6 --cpus-per-task 1 -o cancel/big.####.exr --resubmit \
+  -- "${big[@]}")
+echo "$again"
+grep -q "array 0: 1 of 1 tasks" <<<"$again" || fail "--resubmit should submit the cancelled index: $again"
+wait_jobs "$(job_of "$again")"
+for n in 1 2 3 4 5 6; do same "ref/$(printf 'big.%04d' "$n").exr" "cancel/$(printf 'big.%04d' "$n").exr"; done
+grep -qh "frame 1 exists, skipped" cancel/farm/big/logs/* || fail "the rerun did not skip frame 1"
+[ -z "$(ls cancel | grep 'tmp-' || true)" ] || fail "temporaries left: $(ls cancel)"
+log "cancel: a task stopped after $(ls cancel/farm/big/logs | head -n 1 | xargs -I{} grep -c '^cloudrender: frame' cancel/farm/big/logs/{}) of 6 frames ($left temporary left), resubmitted, 6 frames identical"
+
 # --- a tiled frame: needs cloudrender --crop and cloudstitch
 if "$render" --help 2>&1 | grep -q -- '--crop' && [ -n "$stitch" ] && [ -x "$stitch" ]; then
   tiled=$("$farm" --cloudrender "$render" --cloudstitch "$stitch" --range 2-3 --tiles 2x2 --cpus-per-task 1 \
@@ -210,7 +240,7 @@ if "$render" --help 2>&1 | grep -q -- '--crop' && [ -n "$stitch" ] && [ -x "$sti
   echo "$tiled"
   grep -q "array 0-7: 8 tasks (2 frames x 4 tiles" <<<"$tiled" || fail "expected 8 tile tasks: $tiled"
   grep -q "stitch job [0-9]* after" <<<"$tiled" || fail "no dependent stitch job: $tiled"
-  wait_queue
+  wait_jobs "$(job_of "$tiled")" "$(stitch_of "$tiled")"
   same ref/plate.0002.exr tiled/plate.0002.exr
   same ref/plate.0003.exr tiled/plate.0003.exr
   log "tiles: 2 frames of 2x2 tiles stitched, identical to the single-process render"
@@ -221,7 +251,7 @@ if "$render" --help 2>&1 | grep -q -- '--crop' && [ -n "$stitch" ] && [ -x "$sti
     -o tiled/plate.####.exr --resubmit -- "${small[@]}")
   echo "$again"
   grep -q "array 6: 1 of 8 tasks" <<<"$again" || fail "--resubmit should submit index 6 only: $again"
-  wait_queue
+  wait_jobs "$(job_of "$again")" "$(stitch_of "$again")"
   same ref/plate.0003.exr tiled/plate.0003.exr
   log "tiles: resubmitted one tile and one stitch, identical again"
 else
