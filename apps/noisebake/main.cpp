@@ -27,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include <tbb/task_group.h>
+
 #include "clouds/error.h"
 #include "clouds/image_io.h"
 #include "clouds/noise.h"
@@ -38,6 +40,7 @@ namespace {
 const std::vector<std::string> kTextures = {"shape", "detail", "curl", "blue", "weather", "alto"};
 
 struct Options {
+  clouds::ExrCompression volumeCompression = clouds::ExrCompression::None;
   fs::path out;
   std::vector<std::string> only;
   uint32_t seed = 0;
@@ -123,6 +126,21 @@ class Baker {
   static std::string cube(int n) { return std::to_string(n) + "^3"; }
   static std::string square(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
+  /// The files of one texture, written at once: each is independent and atomic, and the
+  /// float EXR of the shape alone was most of the bake's time when written after the others.
+  /// The first error is rethrown once all have finished.
+  static void writeAll(const std::vector<std::function<void()>>& writes) {
+    tbb::task_group g;
+    for (const auto& w : writes) g.run(w);
+    g.wait();
+  }
+
+  void writeVolume(const fs::path& p, const clouds::VolumeF& v, const clouds::Metadata& md) const {
+    clouds::ExrWriteOptions o;
+    o.compression = opt_.volumeCompression;
+    clouds::writeVolumeExr(p, v, md, o);
+  }
+
   std::string shape() {
     clouds::ShapeBakeOptions o;
     o.size = opt_.shapeSize;
@@ -134,10 +152,10 @@ class Baker {
            << ") (glm 4D periodic); worley cells PW " << o.worleyBase * 2 << "," << o.worleyBase * 8 << ","
            << o.worleyBase * 14 << "; G 8,16,32; B 16,32,64; A 32,64; distances in cell units";
     const std::string size = cube(o.size);
-    clouds::writeVolumeTga(path("shapePacked.tga"), clouds::quantizeFloor(v.packed));
-    clouds::writeVolumeTga(path("shape.tga"), clouds::quantizeFloor(v.rgba));
-    clouds::writeVolumeExr(path("shapePacked.exr"), v.packed, meta("shape packed", size, o.seed, params.str()));
-    clouds::writeVolumeExr(path("shape.exr"), v.rgba, meta("shape rgba (PW, G, B, A)", size, o.seed, params.str()));
+    writeAll({[&] { clouds::writeVolumeTga(path("shapePacked.tga"), clouds::quantizeFloor(v.packed)); },
+              [&] { clouds::writeVolumeTga(path("shape.tga"), clouds::quantizeFloor(v.rgba)); },
+              [&] { writeVolume(path("shapePacked.exr"), v.packed, meta("shape packed", size, o.seed, params.str())); },
+              [&] { writeVolume(path("shape.exr"), v.rgba, meta("shape rgba (PW, G, B, A)", size, o.seed, params.str())); }});
     if (opt_.preview) {
       clouds::writeVolumeContactSheet(path("shapePacked_preview.png"), v.packed);
       clouds::writeVolumeContactSheet(path("shape_preview.png"), v.rgba);
@@ -153,10 +171,10 @@ class Baker {
     const clouds::DetailVolumes v = timed([&] { return clouds::bakeDetail(o, bar.fn()); });
     const std::string params = "SHADER.md 2.1 detail; worley cells R 2,4,8; G 4,8,16; B 8,16; distances in cell units";
     const std::string size = cube(o.size);
-    clouds::writeVolumeTga(path("detailPacked.tga"), clouds::quantizeFloor(v.packed));
-    clouds::writeVolumeTga(path("detail.tga"), clouds::quantizeFloor(v.rgb));
-    clouds::writeVolumeExr(path("detailPacked.exr"), v.packed, meta("detail packed", size, o.seed, params));
-    clouds::writeVolumeExr(path("detail.exr"), v.rgb, meta("detail rgb", size, o.seed, params));
+    writeAll({[&] { clouds::writeVolumeTga(path("detailPacked.tga"), clouds::quantizeFloor(v.packed)); },
+              [&] { clouds::writeVolumeTga(path("detail.tga"), clouds::quantizeFloor(v.rgb)); },
+              [&] { writeVolume(path("detailPacked.exr"), v.packed, meta("detail packed", size, o.seed, params)); },
+              [&] { writeVolume(path("detail.exr"), v.rgb, meta("detail rgb", size, o.seed, params)); }});
     if (opt_.preview) {
       clouds::writeVolumeContactSheet(path("detailPacked_preview.png"), v.packed);
       clouds::writeVolumeContactSheet(path("detail_preview.png"), v.rgb);
@@ -259,8 +277,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--weather-seed", opt.weatherSeed, "seed of the weather map's random triple R")->capture_default_str();
   app.add_flag("--preview", opt.preview, "also write PNG contact sheets of the volumes");
+  std::string volumeCompression = clouds::exrCompressionName(opt.volumeCompression);
+  app.add_option("--volume-compression", volumeCompression,
+                 "compression of the volumes' float EXRs: none, zip, zips, piz, rle (lossless); zip, piz and the others "
+                 "save 5-8% of the 128^3 shape's 34 MB and take most of the write time")
+      ->capture_default_str();
   app.add_flag("--quiet", opt.quiet, "no timing lines, no progress bar");
   CLI11_PARSE(app, argc, argv);
+  try {
+    opt.volumeCompression = clouds::parseExrCompression(volumeCompression);
+    if (!clouds::exrCompressionIsLossless(opt.volumeCompression))
+      throw clouds::Error("--volume-compression: " + volumeCompression + " is lossy; the volumes' EXRs are the lossless copies");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "noisebake: error: %s\n", e.what());
+    return 1;
+  }
 
   // Bake in the canonical order, each texture once.
   const std::set<std::string> chosen(opt.only.begin(), opt.only.end());

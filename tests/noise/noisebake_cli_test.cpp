@@ -124,5 +124,22 @@ TEST_F(NoisebakeCli, UnwritableDirectoryFails) {
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
 }
 
+// The volumes' float EXRs in any lossless compression hold the same floats; a lossy one is refused.
+TEST_F(NoisebakeCli, VolumeCompressionIsLosslessOnly) {
+  std::vector<float> first;
+  for (const char* c : {"none", "zip", "piz"}) {
+    const fs::path out = scratch_ / c;
+    const CliRun r = run("--out " + out.string() + " --only detail --detail-size 8 --quiet --volume-compression " + c, scratch_);
+    ASSERT_EQ(r.rc, 0) << c << ": " << r.err;
+    const clouds::VolumeF v = clouds::readVolumeExr(out / "detail.exr");
+    if (first.empty()) first = v.texels;
+    EXPECT_EQ(v.texels, first) << c;
+  }
+  const CliRun lossy = run("--out " + (scratch_ / "l").string() + " --only detail --volume-compression dwaa", scratch_);
+  EXPECT_EQ(lossy.rc, 1);
+  EXPECT_NE(lossy.err.find("--volume-compression: dwaa is lossy"), std::string::npos) << lossy.err;
+  EXPECT_FALSE(fs::exists(scratch_ / "l" / "detail.exr"));
+}
+
 }  // namespace
 }  // namespace clouds

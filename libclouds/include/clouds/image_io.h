@@ -98,6 +98,10 @@ struct ExrWriteOptions {
   int displayWidth = 0, displayHeight = 0;
 };
 
+/// writeVolumeExr with a compression and thread count of its own.
+void writeVolumeExr(const std::filesystem::path& path, const VolumeF& v, const Metadata& metadata,
+                    const ExrWriteOptions& options);
+
 /// Where an EXR's pixels lie in its frame (its data window in its display window).
 struct ExrWindow {
   int x0 = 0, y0 = 0, width = 0, height = 0;  ///< the data window

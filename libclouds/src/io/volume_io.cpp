@@ -150,6 +150,10 @@ void writeVolumeTga(const fs::path& path, const Volume8& v) {
 }
 
 void writeVolumeExr(const fs::path& path, const VolumeF& v, const Metadata& metadata) {
+  writeVolumeExr(path, v, metadata, ExrWriteOptions{});
+}
+
+void writeVolumeExr(const fs::path& path, const VolumeF& v, const Metadata& metadata, const ExrWriteOptions& options) {
   if (v.empty() || v.channels < 1)
     io::fail("cannot write EXR volume", path,
              "empty volume " + std::to_string(v.width) + "x" + std::to_string(v.height) + "x" + std::to_string(v.depth));
@@ -171,7 +175,7 @@ void writeVolumeExr(const fs::path& path, const VolumeF& v, const Metadata& meta
                         {"libclouds:depth", std::to_string(v.depth)},
                         {"libclouds:channels", std::to_string(nc)},
                         {"libclouds:atlasColumns", std::to_string(cols)}};
-  io::writeExr(path, aw, ah, slices, metadata, own);
+  io::writeExr(path, aw, ah, slices, metadata, own, options);
 }
 
 }  // namespace clouds
