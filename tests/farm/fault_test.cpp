@@ -8,6 +8,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/inotify.h>
+#include <sched.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -290,6 +291,58 @@ TEST_F(Faults, ConcurrentWritersLeaveOneWholeFrame) {
   // how much the writes overlapped (not a condition: the scheduler decides)
   RecordProperty("most_temporaries_at_once", int(mostTemporaries));
   std::printf("[          ] %d whole reads; up to %zu writes in flight at once\n", reads.load(), mostTemporaries);
+}
+
+/// cloudrender started as pid 1 of a new PID namespace, as in a container; -1 where this
+/// process may not make one (needs root or CAP_SYS_ADMIN).
+pid_t spawnAsPidOne(const std::vector<std::string>& args, const fs::path& log) {
+  int ready[2];
+  if (pipe(ready) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(ready[0]);
+    const char ok = unshare(CLONE_NEWPID) == 0 ? 1 : 0;
+    if (write(ready[1], &ok, 1) != 1 || !ok) _exit(126);
+    close(ready[1]);
+    const pid_t inner = spawn(args, log);  // the namespace's first process
+    _exit(inner < 0 ? 127 : waitFor(inner));
+  }
+  close(ready[1]);
+  char ok = 0;
+  const bool made = read(ready[0], &ok, 1) == 1 && ok;
+  close(ready[0]);
+  if (!made) {
+    waitFor(pid);
+    return -1;
+  }
+  return pid;
+}
+
+// Two writers of one frame whose pids are the same: two containers, or two hosts on one shared
+// file system. Their temporaries "<frame>.tmp-<pid>" are then one file: both write into it, the
+// first rename moves it while the second still writes (into the final name), and the second
+// rename fails. Measured: 2 of 6 rounds left a frame that does not read ("incorrect header
+// check"), and every round one writer exit 1. Disabled until the temporary's name is unique
+// per writer (host, pid and a random part, opened O_EXCL), as the texture cache's entries are.
+TEST_F(Faults, DISABLED_WritersWithTheSamePidLeaveOneWholeFrame) {
+  ASSERT_EQ(cloudrender(kLarge + std::vector<std::string>{"-o", at("ref/same.exr")}, log("ref")).status, 0);
+  const auto reference = frame(path("ref/same.exr"));
+  fs::create_directories(path("out"));
+  for (int round = 0; round < 6; ++round) {
+    fs::remove(path("out/same.exr"));
+    std::vector<pid_t> writers;
+    for (int w = 0; w < 2; ++w) {
+      writers.push_back(spawnAsPidOne(kLarge + std::vector<std::string>{"-o", at("out/same.exr")},
+                                      log("writer" + std::to_string(w))));
+      if (writers.back() < 0) GTEST_SKIP() << "cannot make a PID namespace here (needs root)";
+    }
+    for (int w = 0; w < 2; ++w)
+      EXPECT_EQ(waitFor(writers[size_t(w)]), 0) << "round " << round << ": " << slurp(log("writer" + std::to_string(w)));
+    std::vector<std::vector<float>> got;
+    ASSERT_NO_THROW(got = frame(path("out/same.exr"))) << "round " << round << ": the frame does not read whole";
+    EXPECT_TRUE(sameBits(got, reference)) << "round " << round;
+    EXPECT_EQ(names(path("out")), (std::set<std::string>{"same.exr"})) << "round " << round;
+  }
 }
 
 // A directory that cannot be written: exit 1, a message naming the file and why, no file.
