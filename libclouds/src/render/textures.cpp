@@ -1,12 +1,13 @@
-// Loading the shader's textures from files, or baking the defaults once per process.
+// Loading the shader's textures from files, or baking the defaults, through the caches of
+// render/texture_cache.h.
 #include "clouds/textures.h"
 
-#include <map>
-#include <mutex>
+#include <functional>
 
 #include "clouds/error.h"
 #include "clouds/image_io.h"
 #include "render/prepared_textures.h"
+#include "render/texture_cache.h"
 #include "scene/scene_path.h"
 
 namespace clouds {
@@ -26,27 +27,46 @@ Image8 channelsOf(const Image8& img, int n) {
 
 std::filesystem::path resolve(const Scene& s, const std::string& p) { return resolveScenePath(s.baseDir, p); }
 
-// ---- the process-wide cache of baked defaults ----------------------------------------------
-std::mutex gCacheMutex;
-std::map<std::string, std::shared_ptr<const void>> gCache;
+// ---- the built-in defaults: each bake's parameters, which are its cache key ----------------
+std::string shapeKey(const ShapeBakeOptions& o) {
+  return "shape size " + std::to_string(o.size) + " seed " + std::to_string(o.seed) + " perlin " +
+         std::to_string(o.perlinFrequency) + "x" + std::to_string(o.perlinOctaves) + " worley base " +
+         std::to_string(o.worleyBase) + ", packed channel, quantizeFloor, buildMipChain";
+}
+std::string detailKey(const DetailBakeOptions& o) {
+  return "detail size " + std::to_string(o.size) + " seed " + std::to_string(o.seed) +
+         ", packed channel, quantizeFloor, buildMipChain";
+}
+std::string weatherKey(const WeatherBakeOptions& o) {
+  return "weather size " + std::to_string(o.size) + " seed " + std::to_string(o.seed) + ", float";
+}
+// the 2D defaults' sizes and seeds (each used for the bake and for its key)
+constexpr int kWeatherSize = 512, kCurlSize = 128, kBlueNoiseSize = 128, kAltoWidth = 1024, kAltoHeight = 512;
+constexpr uint32_t kCurlSeed = 0, kBlueNoiseSeed = 0, kAltoSeed = 0;
 
-template <class T, class Bake>
-std::shared_ptr<const T> cached(const std::string& key, Bake&& bake) {
-  {
-    std::lock_guard<std::mutex> lock(gCacheMutex);
-    auto it = gCache.find(key);
-    if (it != gCache.end()) return std::static_pointer_cast<const T>(it->second);
-  }
-  auto value = std::make_shared<const T>(bake());
-  std::lock_guard<std::mutex> lock(gCacheMutex);
-  gCache.emplace(key, value);
-  return value;
+/// The weather map of the scene's seeds: each seed's float bake comes from the cache, so a
+/// blend between two seeds (an animation's per-frame factor) costs only the blend.
+Image8 defaultWeather(const WeatherParams& w, TextureCache& cache) {
+  const auto bake = [&](uint32_t seed) {
+    const WeatherBakeOptions opt{kWeatherSize, seed};
+    return cache.baked<ImageF>("weather", weatherKey(opt), [opt] { return bakeWeather(opt); });
+  };
+  const std::shared_ptr<const ImageF> map = bake(w.seed);
+  if (w.next_seed && w.blend > 0.f) return quantizeNearest(blendWeather(*map, *bake(*w.next_seed), w.blend));
+  return quantizeNearest(*map);
 }
 
-Image8 defaultWeather(const WeatherParams& w) {
-  ImageF map = bakeWeather({512, w.seed});
-  if (w.next_seed && w.blend > 0.f) map = blendWeather(map, bakeWeather({512, *w.next_seed}), w.blend);
-  return quantizeNearest(map);
+// ---- file textures, decoded through the cache --------------------------------------------------
+std::vector<Volume8> fileVolume(TextureCache& cache, const char* name, const std::filesystem::path& p,
+                                const std::string& sceneKey) {
+  // (readVolume8 with its default options: the decoder's key says so)
+  return cache.decoded<std::vector<Volume8>>(name, p, "readVolume8 unityLoaderShift 0, channel 0, buildMipChain", [&] {
+    return buildMipChain(readVolume8(p), 0, sceneKey + " '" + p.string() + "'");
+  });
+}
+Image8 fileImage(TextureCache& cache, const char* name, const std::filesystem::path& p, int channels) {
+  return cache.decoded<Image8>(name, p, "readImage8, channels " + std::to_string(channels),
+                               [&] { return channelsOf(readImage8(p), channels); });
 }
 
 }  // namespace
@@ -77,7 +97,9 @@ std::vector<Volume8> buildMipChain(const Volume8& v, int channel, const std::str
   return chain;
 }
 
-std::shared_ptr<const TextureSet> loadTextures(const Scene& scene, const ProgressFn& progress) {
+std::shared_ptr<const TextureSet> loadTextures(const Scene& scene, const ProgressFn& progress,
+                                               const TextureCacheOptions& cacheOptions) {
+  TextureCache cache(cacheOptions);
   auto set = std::make_shared<TextureSet>();
   const TexturePaths& t = scene.textures;
   int done = 0;
@@ -90,47 +112,52 @@ std::shared_ptr<const TextureSet> loadTextures(const Scene& scene, const Progres
 
   // volumes: channel r of the file, GPU mip chain
   if (t.shape.empty()) {
-    set->shape = *cached<std::vector<Volume8>>("shape", [] {
-      ShapeBakeOptions opt;
-      opt.packedOnly = true;  // 8 MiB instead of 40 of float texels while baking
+    ShapeBakeOptions opt;
+    opt.packedOnly = true;  // 8 MiB instead of 40 of float texels while baking (the same packed bytes)
+    set->shape = *cache.baked<std::vector<Volume8>>("shape", shapeKey(opt), [opt] {
       return buildMipChain(quantizeFloor(bakeShape(opt).packed), 0, "baked shape");
     });
   } else {
-    auto p = resolve(scene, t.shape);
-    set->shape = buildMipChain(readVolume8(p), 0, "textures.shape '" + p.string() + "'");
+    set->shape = fileVolume(cache, "shape", resolve(scene, t.shape), "textures.shape");
   }
   source("shape", t.shape, "baked default 128^3");
   step();
   if (t.detail.empty()) {
-    set->detail = *cached<std::vector<Volume8>>("detail", [] {
-      return buildMipChain(quantizeFloor(bakeDetail().packed), 0, "baked detail");
+    const DetailBakeOptions opt;
+    set->detail = *cache.baked<std::vector<Volume8>>("detail", detailKey(opt), [opt] {
+      return buildMipChain(quantizeFloor(bakeDetail(opt).packed), 0, "baked detail");
     });
   } else {
-    auto p = resolve(scene, t.detail);
-    set->detail = buildMipChain(readVolume8(p), 0, "textures.detail '" + p.string() + "'");
+    set->detail = fileVolume(cache, "detail", resolve(scene, t.detail), "textures.detail");
   }
   source("detail", t.detail, "baked default 32^3");
   step();
 
   // 2D textures
-  auto image = [&](const std::string& path, int channels, const std::string& key, auto&& bake) {
-    if (path.empty()) return *cached<Image8>(key, bake);
-    return channelsOf(readImage8(resolve(scene, path)), channels);
+  auto image = [&](const char* name, const std::string& path, int channels, const std::string& key,
+                   const std::function<Image8()>& bake) {
+    if (path.empty()) return *cache.baked<Image8>(name, key, bake);
+    return fileImage(cache, name, resolve(scene, path), channels);
   };
-  set->weather = image(t.weather, 3,
-                       "weather:" + std::to_string(scene.weather.seed) + ":" +
-                           (scene.weather.next_seed ? std::to_string(*scene.weather.next_seed) : "-") + ":" +
-                           std::to_string(scene.weather.blend),
-                       [&] { return defaultWeather(scene.weather); });
+  set->weather = t.weather.empty() ? defaultWeather(scene.weather, cache)
+                                   : fileImage(cache, "weather", resolve(scene, t.weather), 3);
   source("weather", t.weather, "procedural seed " + std::to_string(scene.weather.seed));
   step();
-  set->curl = image(t.curl, 3, "curl", [] { return quantizeNearest(bakeCurl()); });
+  set->curl = image("curl", t.curl, 3,
+                    "curl size " + std::to_string(kCurlSize) + " seed " + std::to_string(kCurlSeed) + ", quantizeNearest",
+                    [] { return quantizeNearest(bakeCurl(kCurlSize, kCurlSeed)); });
   source("curl", t.curl, "baked default 128^2");
   step();
-  set->blueNoise = image(t.blue_noise, 1, "blue", [] { return quantizeBlueNoise(bakeBlueNoise()); });
+  set->blueNoise = image("blue_noise", t.blue_noise, 1,
+                         "blue_noise size " + std::to_string(kBlueNoiseSize) + " seed " + std::to_string(kBlueNoiseSeed) +
+                             ", quantizeBlueNoise",
+                         [] { return quantizeBlueNoise(bakeBlueNoise(kBlueNoiseSize, kBlueNoiseSeed)); });
   source("blue_noise", t.blue_noise, "baked default 128^2");
   step();
-  set->alto = image(t.alto, 1, "alto", [] { return quantizeNearest(bakeAlto()); });
+  set->alto = image("alto", t.alto, 1,
+                    "alto size " + std::to_string(kAltoWidth) + "x" + std::to_string(kAltoHeight) + " seed " +
+                        std::to_string(kAltoSeed) + ", quantizeNearest",
+                    [] { return quantizeNearest(bakeAlto(kAltoWidth, kAltoHeight, kAltoSeed)); });
   source("alto", t.alto, "baked default 1024x512");
   step();
   return withPreparedTextures(std::move(*set));  // the kernels' layouts, made once
