@@ -78,7 +78,7 @@ trap 'exit 1' INT TERM
   sleep "$budget" & nap=$!
   wait "$nap"
   echo "FAIL: over the ${budget} s budget" >&2
-  kill -TERM $$ ) 2>/dev/null &
+  kill -TERM $$ 2>/dev/null ) &
 watchdog=$!
 
 # `timeout` around each daemon: should this script be killed outright (no trap), they still end
