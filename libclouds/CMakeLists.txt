@@ -11,6 +11,8 @@ target_include_directories(clouds
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Determinism: no FMA contraction, so every build and lane width rounds the same.
 target_compile_options(clouds PRIVATE -ffp-contract=off -fno-math-errno -Wall -Wextra)
+# the texture cache's keys name the library version (with its build id)
+set_source_files_properties(src/render/texture_cache.cpp PROPERTIES COMPILE_DEFINITIONS CLOUDS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(clouds
   PUBLIC TBB::tbb
   PRIVATE glm::glm OpenEXR::OpenEXR nlohmann_json::nlohmann_json xsimd embree ZLIB::ZLIB ${CMAKE_DL_LIBS})

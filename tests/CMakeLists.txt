@@ -20,7 +20,9 @@ function(clouds_test_area area)
       add_dependencies(clouds_tests_${area} ${_app})
     endif()
   endforeach()
-  gtest_discover_tests(clouds_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+  # the tests' texture cache is the build's, never the user's
+  gtest_discover_tests(clouds_tests_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area}
+    ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
 endfunction()
 
 foreach(area model noise io render terrain check)

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   int threads = 0, tile = 16;
   std::string isa = "auto", rangeText, blendText, cropText;
   double fps = 24;
-  bool quiet = false, skipExisting = false;
+  bool quiet = false, skipExisting = false, noTextureCache = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
       ->check(CLI::ExistingFile);
   CLI::Option* output =
@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
                  "render only the pixel box X0,Y0,X1,Y1 ([X0, X1) x [Y0, Y1), row 0 = top), written as the EXR's data "
                  "window of the whole frame: its pixels have the whole frame's bits (paste the parts with cloudstitch)");
   app.add_flag("--skip-existing", skipExisting, "with --range: leave frames whose plate (and preview) is already there");
+  app.add_flag("--no-texture-cache", noTextureCache,
+               "bake and decode the textures without the persistent cache (also: CLOUDS_CACHE=off)");
   app.add_flag("-q,--quiet", quiet, "no progress bar");
   app.footer(
       "Renders SCENE (or the built-in scene) to -o; with --dump-uniforms as well it first writes the GPU port's\n"
@@ -200,8 +202,10 @@ int main(int argc, char** argv) {
       }
     }
     ProgressBar bar(!quiet);
+    clouds::TextureCacheOptions cacheOptions;
+    cacheOptions.persistent = !noTextureCache;
     if (!dumpTexturesDir.empty() && outPath.empty()) {
-      auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); });
+      auto textures = clouds::loadTextures(scene, [&](float f) { bar("textures", f); }, cacheOptions);
       clouds::writePortTextures(dumpTexturesDir, *textures);
       std::printf("cloudrender: the scene's textures as a port uploads them -> %s\n", dumpTexturesDir.c_str());
       return 0;
@@ -287,7 +291,7 @@ int main(int argc, char** argv) {
       ensureParent(out, "--output");
       if (!previewOut.empty()) ensureParent(previewOut, "--preview");
       const auto tf = std::chrono::steady_clock::now();
-      auto textures = clouds::loadTextures(frame, [&](float f) { bar("textures", f); });
+      auto textures = clouds::loadTextures(frame, [&](float f) { bar("textures", f); }, cacheOptions);
       if (!dumpTexturesDir.empty() && k == 0) clouds::writePortTextures(dumpTexturesDir, *textures);
       const auto t1 = std::chrono::steady_clock::now();
       clouds::RenderOptions opt;
