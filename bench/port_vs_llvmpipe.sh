@@ -25,7 +25,7 @@ for scene in default tests/gpu/scenes/below.json; do
   [ "$scene" = default ] || args=("$scene" --downsample 2)
   for r in $(seq "$runs"); do
     w=$(wall "$render" "${args[@]}" -q -o "$out/c.exr")
-    s=$(sed -n 's/.* in \([0-9.]*\) s render.*/\1/p' "$out/log")
+    s=$(sed -n "s/.* in \([0-9.]*\) s render.*/\1/p" "$out/log")
     printf "%-34s %-11s %10.3f %10.3f\n" "$scene" cloudrender "$s" "$w"
     w=$(wall "$gpu" "${args[@]}" -o "$out/g.exr")
     s=$(sed -n 's/.*: render \([0-9.]*\) s.*/\1/p' "$out/log")

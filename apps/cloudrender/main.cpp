@@ -308,6 +308,7 @@ int main(int argc, char** argv) {
       const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
       const clouds::RenderTimings timings = plate.timings;
       const std::string kernel = plate.kernel;
+      const auto tw = std::chrono::steady_clock::now();
       if (sequence) clouds::writePlateExr(out, frame, plate, exrOptions);
       else clouds::writePlateExr(out, frame, std::move(plate), exrOptions);
       if (!previewOut.empty()) {
@@ -318,6 +319,7 @@ int main(int argc, char** argv) {
           throw;
         }
       }
+      const double writeSecs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
       ++done;
       const double texSecs = std::chrono::duration<double>(t1 - (sequence ? tf : t0)).count();
       const int ds = frame.clouds.downsample;
@@ -333,11 +335,11 @@ int main(int argc, char** argv) {
                        left ? elapsed / double(done) * double(left) : 0.0, out.c_str());
         continue;
       }
-      std::printf("cloudrender: %dx%d (clouds %dx%d, %d steps, %d frame%s) in %.3f s render + %.3f s textures, "
-                  "%.2f Mpx/s, %.1f M density samples, %s -> %s\n",
+      std::printf("cloudrender: %dx%d (clouds %dx%d, %d steps, %d frame%s) in %.3f s render + %.3f s textures + "
+                  "%.3f s write, %.2f Mpx/s, %.1f M density samples, %s -> %s\n",
                   frame.width, frame.height, frame.width / ds, frame.height / ds, frame.clouds.steps,
                   frame.clouds.temporal ? frame.clouds.frames : 1,
-                  (frame.clouds.temporal ? frame.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs,
+                  (frame.clouds.temporal ? frame.clouds.frames : 1) == 1 ? "" : "s", renderSeconds, texSecs, writeSecs,
                   cloudPixels / renderSeconds * 1e-6, densitySamples * 1e-6, kernel.c_str(), out.c_str());
       if (frame.terrain)
         std::printf("cloudrender: terrain %.3f s of it: build %.3f s, cloud-shadow map %.3f s, full-resolution pass "
