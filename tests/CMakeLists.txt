@@ -60,13 +60,16 @@ if(TARGET cloudrender AND TARGET cloudcheck AND Python3_Interpreter_FOUND)
   if(TARGET cloudstitch)
     set(_stitch $<TARGET_FILE:cloudstitch>)
   endif()
-  set_tests_properties(farm.cloudfarm PROPERTIES LABELS farm TIMEOUT 120)
+  set_tests_properties(farm.cloudfarm PROPERTIES LABELS farm TIMEOUT 120
+    ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   # not in a sanitizer build: it tests the farm's plumbing, which the plain pass covers
   if(NOT CLOUDS_SANITIZE)
     add_test(NAME farm.slurm
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_test.sh $<TARGET_FILE:cloudrender> $<TARGET_FILE:cloudcheck> ${_stitch})
     # TIMEOUT: the farm itself takes under 30 s and ends itself at 100 s; the rest is a first
     # run's apt-get install of the daemons
-    set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77)
+    # (the Slurm jobs inherit the environment, and with it the build's texture cache)
+    set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77
+      ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   endif()
 endif()
