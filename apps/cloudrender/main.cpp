@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <random>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -62,7 +63,11 @@ void writeTextAtomically(const std::filesystem::path& path, const std::string& t
   if (!dir.empty() && !fs::is_directory(dir)) fail("cannot create its directory '" + dir.string() + "'");
   if (fs::is_directory(path, ec)) fail("is a directory");
   fs::path tmp = path;
-  tmp += ".tmp-" + std::to_string(::getpid());
+  // unique to this writer, as libclouds' own temporaries are (two writers may share a pid)
+  std::random_device rd;
+  char tail[24];
+  std::snprintf(tail, sizeof tail, "-%08x%08x", unsigned(rd()), unsigned(rd()));
+  tmp += ".tmp-" + std::to_string(::getpid()) + tail;
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) fail(std::strerror(errno));
   const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();

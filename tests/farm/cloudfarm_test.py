@@ -268,12 +268,12 @@ class Submission(Scratch):
         run = subprocess.run([CLOUDRENDER, "--width", "32", "--height", "18", "--steps", "32", "-q",  # index 3:
                               "-o", self.path("out", "plate.0004.exr")], stdout=subprocess.PIPE)   # another size
         self.assertEqual(run.returncode, 0)
-        write(self.path("out", "plate.0005.exr.tmp-4242"), "half")  # a killed writer's
+        write(self.path("out", "plate.0005.exr.tmp-4242-00c0ffee00c0ffee"), "half")  # a killed writer's
         run = self.farm("--range", "1-8", "-o", "out/plate.####.exr", "--resubmit", "--throttle", "2")
         self.assertEqual(run.returncode, 0, run.stdout)
         self.assertIn("array 2-3,6-7%2: 4 of 8 tasks", run.stdout)
-        self.assertIn("plate.0005.exr.tmp-4242", run.stdout)
-        self.assertFalse(os.path.exists(self.path("out", "plate.0005.exr.tmp-4242")))
+        self.assertIn("plate.0005.exr.tmp-4242-00c0ffee00c0ffee", run.stdout)
+        self.assertFalse(os.path.exists(self.path("out", "plate.0005.exr.tmp-4242-00c0ffee00c0ffee")))
         # the size is the job's: at 32x18 frame 4 is the one already there
         run = self.farm("--range", "1-8", "-o", "out/plate.####.exr", "--resubmit", "--dry-run",
                         extra=["--width", "32", "--height", "18", "--steps", "32"])

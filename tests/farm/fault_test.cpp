@@ -2,7 +2,7 @@
 // killed with SIGKILL while it renders a frame or while it writes one, two processes writing
 // the same frame at once, an output directory it cannot write and a full disk. What each may
 // leave: whole frames under their final names, the bits of a single-process render, and
-// nothing else but a killed writer's own temporary "<frame>.tmp-<pid>", which no later run
+// nothing else but a killed writer's own temporary "<frame>.tmp-<pid>-<hex>", which no later run
 // reads (cloudfarm --resubmit removes it); a rerun with --skip-existing completes the set.
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -175,10 +175,9 @@ class Faults : public clouds::testing::ScratchDir {
   /// Every file in `dir` is a whole frame with the reference's bits under its final name,
   /// or the temporary of the killed process `killed`, which must not read as a frame.
   void expectOnlyWholeFrames(const fs::path& dir, const fs::path& refDir, pid_t killed) {
-    const std::string temporarySuffix = ".tmp-" + std::to_string(killed);
+    const std::string temporaryMark = ".tmp-" + std::to_string(killed) + "-";
     for (const std::string& name : names(dir)) {
-      if (name.size() > temporarySuffix.size() &&
-          name.compare(name.size() - temporarySuffix.size(), temporarySuffix.size(), temporarySuffix) == 0) {
+      if (name.find(temporaryMark) != std::string::npos) {
         EXPECT_ANY_THROW(frame(dir / name)) << name << " is a temporary: a killed write is never whole";
         continue;
       }
@@ -319,12 +318,12 @@ pid_t spawnAsPidOne(const std::vector<std::string>& args, const fs::path& log) {
 }
 
 // Two writers of one frame whose pids are the same: two containers, or two hosts on one shared
-// file system. Their temporaries "<frame>.tmp-<pid>" are then one file: both write into it, the
+// file system. Were their temporaries "<frame>.tmp-<pid>", they would be one file: both write into it, the
 // first rename moves it while the second still writes (into the final name), and the second
 // rename fails. Measured: 2 of 6 rounds left a frame that does not read ("incorrect header
-// check"), and every round one writer exit 1. Disabled until the temporary's name is unique
-// per writer (host, pid and a random part, opened O_EXCL), as the texture cache's entries are.
-TEST_F(Faults, DISABLED_WritersWithTheSamePidLeaveOneWholeFrame) {
+// check"), and every round one writer exit 1. The temporary's name is now unique per writer
+// (pid, then 64 bits from the host's name, a random seed and a counter: io/atomic_write.cpp).
+TEST_F(Faults, WritersWithTheSamePidLeaveOneWholeFrame) {
   ASSERT_EQ(cloudrender(kLarge + std::vector<std::string>{"-o", at("ref/same.exr")}, log("ref")).status, 0);
   const auto reference = frame(path("ref/same.exr"));
   fs::create_directories(path("out"));

@@ -192,14 +192,14 @@ log "sequence: 6 frames and previews identical to the single-process render"
 # a killed task left beside frame 4; frames 3 and 4 (index 1) must stay as they are
 rm seq/plate.0005.exr
 head -c 9000 ref/plate.0001.exr >seq/plate.0001.exr
-echo partial >seq/plate.0004.exr.tmp-99999
+echo partial >seq/plate.0004.exr.tmp-99999-00c0ffee00c0ffee
 touch -d '2001-01-01' seq/plate.0003.exr seq/plate.0004.exr
 again=$("$farm" --cloudrender "$render" --range 1-6 --chunk 2 --throttle 2 --cpus-per-task 1 \
   -o seq/plate.####.exr --preview seq/plate.####.png --resubmit -- "${small[@]}")
 echo "$again"
 grep -q "array 0,2%2: 2 of 3 tasks" <<<"$again" || fail "--resubmit should submit indices 0 and 2 only: $again"
-grep -q "temporary .*plate.0004.exr.tmp-99999" <<<"$again" || fail "--resubmit did not report the stale temporary"
-[ ! -e seq/plate.0004.exr.tmp-99999 ] || fail "the stale temporary is still there"
+grep -q "temporary .*plate.0004.exr.tmp-99999-00c0ffee00c0ffee" <<<"$again" || fail "--resubmit did not report the stale temporary"
+[ ! -e seq/plate.0004.exr.tmp-99999-00c0ffee00c0ffee ] || fail "the stale temporary is still there"
 wait_jobs "$(job_of "$again")"
 for n in 1 2 3 4 5 6; do same "ref/$(printf 'plate.%04d' "$n").exr" "seq/$(printf 'plate.%04d' "$n").exr"; done
 [ "$(stat -c %Y seq/plate.0003.exr)" = "$(date -d 2001-01-01 +%s)" ] || fail "frame 3 was rendered again"

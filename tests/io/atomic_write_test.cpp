@@ -71,10 +71,14 @@ TEST_F(AtomicWrite, FailingWriterKeepsTheOldTargetAndRemovesItsTemporary) {
       {"cannot write '" + path("t.bin").string() + "'", "disk on fire"});
   EXPECT_EQ(listing(), std::vector<std::string>{"t.bin"});
   EXPECT_EQ(testing::fileBytes(path("t.bin")), (std::vector<uint8_t>{9, 9}));
-  // The temporary lives beside the target and carries the process id.
+  // The temporary lives beside the target, carries the process id, and is another for each
+  // writer (two writers of one target with one pid must not share it).
   const auto tmp = io::temporaryPathFor(path("t.bin"));
   EXPECT_EQ(tmp.parent_path(), dir_);
-  EXPECT_EQ(tmp.filename().string(), "t.bin.tmp-" + std::to_string(::getpid()));
+  const std::string prefix = "t.bin.tmp-" + std::to_string(::getpid()) + "-";
+  EXPECT_EQ(tmp.filename().string().substr(0, prefix.size()), prefix);
+  EXPECT_EQ(tmp.filename().string().size(), prefix.size() + 16);
+  EXPECT_NE(io::temporaryPathFor(path("t.bin")), tmp);
   // And a successful one replaces the old content.
   io::atomicWriteBytes(path("t.bin"), {5});
   EXPECT_EQ(testing::fileBytes(path("t.bin")), std::vector<uint8_t>{5});

@@ -3,7 +3,10 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
+#include <random>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -16,8 +19,27 @@ namespace clouds::io {
 namespace fs = std::filesystem;
 
 fs::path temporaryPathFor(const fs::path& target) {
+  // Unique per writer, not only per process: two writers of one frame can share a pid (two
+  // containers, two hosts on one shared file system) and would then write into one file. The
+  // pid stays first, so that a tool can tell whose temporary it is; then 64 random bits mixed
+  // with a per-process counter and the host's name.
+  static std::atomic<uint64_t> counter{0};
+  static const uint64_t salt = [] {
+    std::random_device rd;
+    uint64_t s = (uint64_t(rd()) << 32) ^ rd();
+    char host[256] = {};
+    ::gethostname(host, sizeof host - 1);
+    for (const char* c = host; *c; ++c) s = (s ^ uint8_t(*c)) * 0x100000001b3ull;  // FNV-1a step
+    return s;
+  }();
+  uint64_t x = salt + 0x9e3779b97f4a7c15ull * (++counter);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;  // splitmix64's finaliser
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  x ^= x >> 31;
+  char tail[24];
+  std::snprintf(tail, sizeof tail, "-%016llx", static_cast<unsigned long long>(x));
   fs::path tmp = target;
-  tmp += ".tmp-" + std::to_string(::getpid());
+  tmp += ".tmp-" + std::to_string(::getpid()) + tail;
   return tmp;
 }
 

@@ -9,7 +9,8 @@
 
 namespace clouds::io {
 
-/// The temporary a write of `target` goes through: "<target>.tmp-<pid>" in target's directory.
+/// The temporary a write of `target` goes through, in its directory: "<target>.tmp-<pid>-<16 hex
+/// digits>", unique to each call (two writers of one target never share it, even with one pid).
 std::filesystem::path temporaryPathFor(const std::filesystem::path& target);
 
 /// Calls writeTemp(temporary) to write the whole file, then renames the temporary to target.
