@@ -13,6 +13,8 @@ jobs="${JOBS:-$(nproc)}"
 packages=(build-essential cmake pkg-config libglm-dev libopenexr-dev libopenimageio-dev openimageio-tools
   libtbb-dev libembree-dev libgtest-dev libbenchmark-dev libxsimd-dev libhwy-dev nlohmann-json3-dev libcli11-dev
   libepoxy-dev libegl-mesa0 libgl1-mesa-dri)  # the last three: the GLSL port, headless on Mesa's llvmpipe
+# the farm test (tests/farm) runs a one-node Slurm
+[ "$mode" = test ] && packages+=(slurmctld slurmd slurm-client munge)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

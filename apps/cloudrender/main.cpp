@@ -45,7 +45,8 @@ void ensureParent(const std::filesystem::path& p, const char* flag) {
   std::error_code ec;
   if (!dir.empty()) std::filesystem::create_directories(dir, ec);
   if (ec || (!dir.empty() && !std::filesystem::is_directory(dir)))
-    throw clouds::Error(std::string(flag) + ": cannot create output directory '" + dir.string() + "'");
+    throw clouds::Error(std::string(flag) + ": cannot create output directory '" + dir.string() + "'" +
+                        (ec ? ": " + ec.message() : std::string(": a file of that name is in the way")));
   if (std::filesystem::is_directory(p)) throw clouds::Error(std::string(flag) + ": '" + p.string() + "' is a directory");
 }
 
@@ -272,9 +273,14 @@ int main(int argc, char** argv) {
       if (!std::filesystem::exists(outputOf(n)) || (!previewPath.empty() && !std::filesystem::exists(previewOf(n))))
         return false;
       try {
-        int w = 0, h = 0;
-        clouds::readExrLayer(outputOf(n), "", &w, &h);
-        return crop.empty() ? w == base.width && h == base.height : w == crop.x1 - crop.x0 && h == crop.y1 - crop.y0;
+        // a plate of this frame: the crop's box in the scene's frame, or the whole frame
+        const clouds::ExrWindow w = clouds::readExrWindow(outputOf(n));
+        int lw = 0, lh = 0;
+        clouds::readExrLayer(outputOf(n), "", &lw, &lh);  // (and its pixels read)
+        const bool frameOk = w.displayWidth == base.width && w.displayHeight == base.height;
+        return frameOk && (crop.empty() ? w.x0 == 0 && w.y0 == 0 && w.width == base.width && w.height == base.height
+                                        : w.x0 == crop.x0 && w.y0 == crop.y0 && w.width == crop.x1 - crop.x0 &&
+                                              w.height == crop.y1 - crop.y0);
       } catch (const clouds::Error&) {
         return false;
       }

@@ -33,7 +33,10 @@ int main(int argc, char** argv) {
   std::string outPath;
   std::vector<std::string> partPaths;
   bool quiet = false;
+  std::string compression = clouds::exrCompressionName(clouds::ExrWriteOptions{}.compression);
   app.add_option("-o,--output", outPath, "the whole frame (OpenEXR)")->required();
+  app.add_option("--compression", compression, "the frame's EXR compression (as cloudrender's --compression)")
+      ->capture_default_str();
   app.add_option("parts", partPaths, "the parts: EXRs whose data windows tile one display window")->required();
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.footer("Every pixel of the display window must lie in exactly one part, and the parts must have the same\n"
@@ -45,6 +48,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    (void)clouds::parseExrCompression(compression);  // a bad name fails before anything is read
     std::vector<Part> parts;
     for (const std::string& p : partPaths) {
       Part part{p, {}, {}, {}};
@@ -87,7 +91,9 @@ int main(int argc, char** argv) {
       if (owner[at] < 0)
         throw clouds::Error("no part holds pixel (" + std::to_string(at % size_t(W)) + ", " + std::to_string(at / size_t(W)) +
                             ") of the " + std::to_string(W) + "x" + std::to_string(H) + " frame");
-    clouds::writeLayeredExr(outPath, W, H, frame, first.metadata);
+    clouds::ExrWriteOptions w;
+    w.compression = clouds::parseExrCompression(compression);
+    clouds::writeLayeredExr(outPath, W, H, frame, first.metadata, w);
     if (!quiet) std::printf("cloudstitch: %zu parts -> %dx%d, %zu layers -> %s\n", parts.size(), W, H, frame.size(), outPath.c_str());
     return 0;
   } catch (const std::exception& e) {
