@@ -6,6 +6,11 @@ foreach(_b ${_benches})
   target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/libclouds/src)
   target_link_libraries(${_name} PRIVATE clouds benchmark::benchmark glm::glm xsimd)
 endforeach()
+# bench_io writes the plates of the seed-asset and terrain scenes too.
+if(TARGET bench_io)
+  target_compile_definitions(bench_io PRIVATE CLOUDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              CLOUDS_SEED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/seed-assets")
+endif()
 
 # A self-contained thread-scaling probe for other machines (needs only libtbb and libembree3).
 option(CLOUDS_BUILD_SCALING_PROBE "Build bench/scaling_probe (no OpenImageIO/OpenEXR)" OFF)
