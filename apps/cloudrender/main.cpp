@@ -127,8 +127,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
   std::string compression = clouds::exrCompressionName(clouds::PlateExrOptions{}.compression), aovs = "default";
   app.add_option("--compression", compression,
-                 "EXR compression: zip, zips, piz, rle, none (lossless), b44 (lossy on the HALF layers), dwaa (lossy: "
-                 "rounds R, G, B and the Y mattes to half and quantises them; not for a reference plate)")
+                 "EXR compression: rle, zip, zips, piz, none (lossless; rle the fastest that compresses, zip and piz "
+                 "the smallest), b44 (lossy on the HALF layers), dwaa (lossy: rounds R, G, B and the Y mattes to half and "
+                 "quantises them; not for a reference plate)")
       ->capture_default_str();
   app.add_option("--aovs", aovs,
                  "EXR layers, comma-separated: rgba, transmittance, cloud_distance, samples, beauty, depth, "

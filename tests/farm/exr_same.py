@@ -2,10 +2,10 @@
 """Whether EXR plates have the same pixels, bit for bit, in every channel: exr_same.py A B
 [A B ...], exit 0 when every pair is identical, 1 when one differs (naming where), 2 when a
 file cannot be compared here (not a single-part scanline EXR, or a compression other than
-none, ZIPS and ZIP). Standard library only, and fast: it compares the decompressed line
-blocks, which for ZIP are a reversible reordering of the raw pixel bytes, so equal blocks are
-equal pixels and the other way round (plates of different compressions are compared as whole
-raw images, slowly). The headers' metadata (render time, ...) is ignored;
+none, RLE, ZIPS and ZIP). Standard library only, and fast: it compares the decompressed line
+blocks, which for RLE and ZIP are a reversible reordering of the raw pixel bytes, so equal
+blocks are equal pixels and the other way round (plates of different compressions are
+compared as whole raw images, slowly). The headers' metadata (render time, ...) is ignored;
 the channels, their types and the windows must match.
 """
 
@@ -14,7 +14,7 @@ import sys
 import zlib
 
 TYPE_BYTES = {0: 4, 1: 2, 2: 4}  # UINT, HALF, FLOAT
-LINES = {0: 1, 2: 1, 3: 16}       # NONE, ZIPS, ZIP
+LINES = {0: 1, 1: 1, 2: 1, 3: 16}  # NONE, RLE, ZIPS, ZIP
 
 
 class Unsupported(Exception):
@@ -40,7 +40,7 @@ def read(path):
         pos += size
     compression = attrs["compression"][0]
     if compression not in LINES:
-        raise Unsupported(f"{path}: compression {compression} (only none, ZIPS and ZIP are read here)")
+        raise Unsupported(f"{path}: compression {compression} (only none, RLE, ZIPS and ZIP are read here)")
     x0, y0, x1, y1 = struct.unpack("<4i", attrs["dataWindow"])
     channels, cl = [], attrs["channels"]
     at = 0
@@ -60,12 +60,31 @@ def read(path):
         payload = data[offset + 8:offset + 8 + size]
         raw_size = line_bytes * min(lines, y1 + 1 - y)
         # OpenEXR stores a block raw when compressing does not make it smaller
-        blocks.append(("raw", payload) if compression == 0 or size == raw_size else ("zip", zlib.decompress(payload)))
+        if compression == 0 or size == raw_size:
+            blocks.append(("raw", payload))
+        else:
+            blocks.append(("zip", unrle(payload) if compression == 1 else zlib.decompress(payload)))
     return {"channels": channels, "windows": (attrs["displayWindow"], attrs["dataWindow"]), "blocks": blocks}
 
 
+def unrle(packed):
+    """OpenEXR's run-length code undone (ImfRle.cpp): a count byte c < 0 copies -c bytes, c >= 0
+    repeats the next byte c + 1 times; what it gives is ZIP's reordering of the pixel bytes."""
+    out, i = bytearray(), 0
+    while i < len(packed):
+        c = packed[i] - 256 if packed[i] > 127 else packed[i]
+        if c < 0:
+            out += packed[i + 1:i + 1 - c]
+            i += 1 - c
+        else:
+            out += packed[i + 1:i + 2] * (c + 1)
+            i += 2
+    return bytes(out)
+
+
 def raw_of(zipped):
-    """ZIP's reordering undone: the predictor (deltas + 128), then the two interleaved halves."""
+    """ZIP's (and RLE's) reordering undone: the predictor (deltas + 128), then the two
+    interleaved halves."""
     t = bytearray(zipped)
     for i in range(1, len(t)):
         t[i] = (t[i - 1] + t[i] - 128) & 0xFF

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include "clouds/error.h"
 #include "clouds/gpu_port.h"
 #include "clouds/image_io.h"
+#include "clouds/renderer.h"
 #include "clouds/scene.h"
 
 #ifdef CLOUDS_CLOUDRENDER
@@ -237,8 +239,10 @@ TEST_F(CloudrenderCli, AovsAndCompressionChooseTheLayersAndTheMethod) {
   // The defaults: a lossless compression, the compositor's layers, no sample counts.
   r = run(tiny + "-o " + (dir / "d.exr").string());
   ASSERT_EQ(exitStatus(r), 0) << r.output;
-  const int byte = exrCompressionByte(dir / "d.exr");
-  EXPECT_TRUE(byte >= 0 && byte <= 4) << byte;  // none, rle, zips, zip or piz
+  const std::map<std::string, int> byteOf = {{"none", 0}, {"rle", 1}, {"zips", 2}, {"zip", 3}, {"piz", 4}};
+  const std::string defaultName = clouds::exrCompressionName(clouds::PlateExrOptions{}.compression);
+  ASSERT_TRUE(byteOf.count(defaultName)) << defaultName << " is not lossless";
+  EXPECT_EQ(exrCompressionByte(dir / "d.exr"), byteOf.at(defaultName));
   EXPECT_EQ(clouds::readExrLayer(dir / "d.exr", "transmittance", nullptr, nullptr).type, clouds::ExrPixelType::Half);
   EXPECT_TRUE(hasLayer(dir / "d.exr", "cloud_distance"));
   EXPECT_FALSE(hasLayer(dir / "d.exr", "samples"));

@@ -186,9 +186,13 @@ PlateLayers parsePlateLayers(const std::string& list);
 
 /// How writePlateExr encodes the file; the pixels do not depend on `threads`.
 struct PlateExrOptions {
-  /// Lossless by default: the main RGBA is a reference plate. B44 and DWAA are lossy
+  /// Lossless by default, since the main RGBA is a reference plate; B44 and DWAA are lossy
   /// (exrCompressionIsLossless; DWAA rounds the FLOAT R, G, B to half and quantises them).
-  ExrCompression compression = ExrCompression::Zip;
+  /// RLE by measurement (bench_io, 2 cores): the default 1080p plate in 0.15 s and 24.1 MB,
+  /// against 0.38-0.40 s and 15.3-16.5 MB for ZIP, ZIPS and PIZ, which take longer than
+  /// its render; 0.05 s but 45.6 MB uncompressed. PIZ is the smallest lossless choice on
+  /// detailed plates (seed-asset scene: 25.4 MB against RLE's 36.8 MB, in 0.43 s).
+  ExrCompression compression = ExrCompression::Rle;
   PlateLayers layers;
   int threads = 0;  ///< threads compressing the file; 0: one per core
 };
