@@ -10,6 +10,7 @@ endforeach()
 if(TARGET bench_io)
   target_compile_definitions(bench_io PRIVATE CLOUDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               CLOUDS_SEED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/seed-assets")
+  target_include_directories(bench_io PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # (render/seed_scene.h)
 endif()
 
 # A self-contained thread-scaling probe for other machines (needs only libtbb and libembree3).

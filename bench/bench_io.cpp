@@ -23,6 +23,7 @@
 #include "clouds/renderer.h"
 #include "clouds/scene.h"
 #include "clouds/textures.h"
+#include "render/seed_scene.h"
 
 namespace {
 
@@ -36,13 +37,8 @@ constexpr ExrCompression kCompressions[] = {ExrCompression::None, ExrCompression
 clouds::Scene sceneNamed(const std::string& name) {
   if (name == "terrain") return clouds::loadScene(fs::path(CLOUDS_SOURCE_DIR) / "scenes" / "terrain.json");
   clouds::Scene s = clouds::defaultScene();
-  if (name == "seed") {  // the original's textures (tests/render/seed_scene.h), at 1080p
-    s.baseDir = CLOUDS_SEED_ASSETS;
-    s.textures.weather = "weather1.png";
-    s.textures.detail = "noiseErosionPacked.bytes";
-    s.textures.curl = "curlNoise.tga";
-    s.textures.blue_noise = "blueNoise.png";
-    s.textures.alto = "wispyClouds.jpg";
+  if (name == "seed") {  // the original's textures, at 1080p
+    s = clouds::test::withSeedAssetTextures(s);
     s.clouds.downsample = 1;
   }
   return s;

@@ -7,6 +7,7 @@
 
 #include "check/localize.h"
 #include "clouds/check.h"
+#include "common/check_plates.h"
 #include "clouds/error.h"
 
 using namespace clouds;
@@ -35,15 +36,8 @@ CheckPlate cloudPlate(int w, int h) {
   return p;
 }
 
-CheckPlate constantPlate(int w, int h, float v) {
-  CheckPlate p;
-  p.width = w, p.height = h;
-  p.rgba.assign(size_t(w) * h * 4, v);
-  return p;
-}
-
-float& at(CheckPlate& p, int x, int y, int c) { return p.rgba[(size_t(y) * p.width + x) * 4 + c]; }
-float at(const CheckPlate& p, int x, int y, int c) { return p.rgba[(size_t(y) * p.width + x) * 4 + c]; }
+using clouds::testing::at;
+using clouds::testing::constantPlate;
 
 CheckOptions noFlip(CheckThresholds t = {}) {
   CheckOptions o;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "clouds/check.h"
+#include "common/check_plates.h"
 #include "clouds/error.h"
 #include "clouds/renderer.h"
 #include "common/same_bits.h"
@@ -54,14 +55,8 @@ const CheckPlate& seedReference() {
   return ref;
 }
 
-CheckPlate constantPlate(int w, int h, float v) {
-  CheckPlate p;
-  p.width = w, p.height = h;
-  p.rgba.assign(size_t(w) * h * 4, v);
-  return p;
-}
-
-float& at(CheckPlate& p, int x, int y, int c) { return p.rgba[(size_t(y) * p.width + x) * 4 + c]; }
+using clouds::testing::at;
+using clouds::testing::constantPlate;
 
 }  // namespace
 

@@ -20,6 +20,7 @@
 #include "clouds/image_io.h"
 #include "common/scratch.h"
 #include "io/cache_file.h"
+#include "render/seed_scene.h"
 
 namespace clouds {
 namespace {
@@ -359,13 +360,7 @@ TEST_F(TextureCacheTest, AChangedFileIsAMiss) {
 
 TEST_F(TextureCacheTest, FileVolumesAndImagesComeBackAsDecoded) {
   // the original's textures (seed assets: TGA, PNG and JPG through OpenImageIO)
-  Scene s = defaultScene();
-  s.baseDir = CLOUDS_SEED_ASSETS;
-  s.textures.weather = "weather1.png";
-  s.textures.detail = "noiseErosionPacked.bytes";
-  s.textures.curl = "curlNoise.tga";
-  s.textures.blue_noise = "blueNoise.png";
-  s.textures.alto = "wispyClouds.jpg";
+  const Scene s = test::withSeedAssetTextures(defaultScene());
   const auto decoded = loadTextures(s);
   resetTextureCacheCounters();
   const auto read = loadTextures(s);

@@ -14,6 +14,7 @@
 #include "clouds/error.h"
 #include "clouds/renderer.h"
 #include "clouds/textures.h"
+#include "check/exact_reference.h"
 
 namespace clouds {
 
@@ -112,13 +113,7 @@ CheckPlate renderCheckReference(const Scene& scene, const EnsembleOptions& optio
   checkOptions(options);
   validateScene(scene);
   auto textures = loadTextures(scene);
-  Plate plate = renderPlate(scene, *textures);
-  CheckPlate p;
-  p.width = plate.width;
-  p.height = plate.height;
-  p.rgba = std::move(plate.rgba);
-  p.camera = scene.camera;
-  p.scene = scene;
+  CheckPlate p = check::exactReference(scene, *textures);
   if (options.members > 0) {
     p.allowance = measure(scene, *textures, p.rgba, options);
     p.ensemble = options;

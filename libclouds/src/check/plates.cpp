@@ -9,6 +9,7 @@
 #include "clouds/image_io.h"
 #include "clouds/renderer.h"
 #include "clouds/textures.h"
+#include "check/exact_reference.h"
 
 namespace clouds {
 
@@ -74,10 +75,10 @@ CheckPlate readCheckPlate(const std::filesystem::path& path) {
   return p;
 }
 
-CheckPlate renderCheckPlate(const Scene& scene) {
-  validateScene(scene);
-  auto textures = loadTextures(scene);
-  Plate plate = renderPlate(scene, *textures);
+namespace check {
+
+CheckPlate exactReference(const Scene& scene, const TextureSet& textures) {
+  Plate plate = renderPlate(scene, textures);
   CheckPlate p;
   p.width = plate.width;
   p.height = plate.height;
@@ -85,6 +86,13 @@ CheckPlate renderCheckPlate(const Scene& scene) {
   p.camera = scene.camera;
   p.scene = scene;
   return p;
+}
+
+}  // namespace check
+
+CheckPlate renderCheckPlate(const Scene& scene) {
+  validateScene(scene);
+  return check::exactReference(scene, *loadTextures(scene));
 }
 
 }  // namespace clouds
