@@ -13,6 +13,7 @@
 #include <ImfRgbaFile.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -113,22 +114,7 @@ double percentile(std::vector<float> e, double q) {
   return e[k];
 }
 
-/// The largest per-channel mean signed error over the pixels the reference's allowance leaves
-/// below --fail: a systematic shift that per-pixel thresholds miss.
-double steadyBias(const CheckPlate& reference, const CheckPlate& candidate) {
-  double sum[4] = {0, 0, 0, 0};
-  size_t n = 0;
-  for (size_t i = 0; i < reference.allowance.size(); ++i) {
-    if (reference.allowance[i] > 0.02f) continue;
-    for (int c = 0; c < 4; ++c) sum[c] += double(candidate.rgba[i * 4 + c]) - reference.rgba[i * 4 + c];
-    ++n;
-  }
-  double most = 0;
-  for (double x : sum) most = std::max(most, n ? std::abs(x / double(n)) : 0.0);
-  return most;
-}
-
-void record(const std::string& scene, const std::string& variant, const CheckReport& r, double seconds, double bias) {
+void record(const std::string& scene, const std::string& variant, const CheckReport& r, double seconds) {
   const std::filesystem::path dir = outDir();
   if (dir.empty()) return;
   std::filesystem::create_directories(dir);
@@ -142,7 +128,7 @@ void record(const std::string& scene, const std::string& variant, const CheckRep
     << r.all.meanAbs << '\t' << percentile(r.errorMap, 0.999) << '\t' << r.all.maxAbs << '\t' << r.percentOverWarn << '\t'
     << r.percentOverFail << '\t' << r.localisation.classPixels[size_t(ErrorClass::Isolated)] << '\t'
     << r.fragility.fragilePercent << '\t' << r.fragility.explainedOverFail << '\t' << r.fragility.percentExcessOverFail
-    << '\t' << r.fragility.maxExcess << '\t' << bias << '\t' << seconds << '\t' << r.reason << '\n';
+    << '\t' << r.fragility.maxExcess << '\t' << std::abs(r.fragility.steadyBias) << '\t' << seconds << '\t' << r.reason << '\n';
 }
 
 /// The correct port's plate as a half-float RGBA EXR (what tests/gpu/frames keeps of a real GPU).
@@ -188,14 +174,13 @@ TEST_P(PortSuite, CorrectPortPassesEveryVariantFails) {
   double seconds = 0;
   const CheckPlate correct = render({}, seconds);
   const CheckReport ok = comparePlates(reference, correct, checkOptions());
-  record(name, "correct", ok, seconds, steadyBias(reference, correct));
+  record(name, "correct", ok, seconds);
   EXPECT_EQ(ok.verdict, CheckVerdict::Pass) << name << " on " << renderer << ": the correct port: " << ok.reason;
   if (!outDir().empty()) writeHalfFrame(outDir() / (name + ".exr"), correct);
 
   for (const cloudgpu::BugVariant& b : cloudgpu::bugVariants()) {
-    const CheckPlate plate = render({b.define}, seconds);
-    const CheckReport r = comparePlates(reference, plate, checkOptions());
-    record(name, b.name, r, seconds, steadyBias(reference, plate));
+    const CheckReport r = comparePlates(reference, render({b.define}, seconds), checkOptions());
+    record(name, b.name, r, seconds);
     // a variant must change the image where the suite says it fails (no silent no-op variant)
     if (kMustFail.at(b.name).count(name)) {
       EXPECT_EQ(r.verdict, CheckVerdict::Fail) << name << ", --bug " << b.name << " (" << b.what << "): " << r.reason;
