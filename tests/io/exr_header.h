@@ -3,6 +3,7 @@
 #pragma once
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfCompression.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 
@@ -31,6 +32,7 @@ inline Imf::Compression imfCompressionOf(ExrCompression c) {
 struct ExrHeader {
   std::map<std::string, Imf::PixelType> channels;  ///< full channel name -> stored type
   Imf::Compression compression = Imf::NO_COMPRESSION;
+  std::map<std::string, double> numbers;  ///< every DOUBLE attribute
 };
 
 inline ExrHeader readExrHeader(const std::filesystem::path& p) {
@@ -39,6 +41,8 @@ inline ExrHeader readExrHeader(const std::filesystem::path& p) {
   h.compression = file.header().compression();
   for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
     h.channels[it.name()] = it.channel().type;
+  for (auto it = file.header().begin(); it != file.header().end(); ++it)
+    if (const auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&it.attribute())) h.numbers[it.name()] = d->value();
   return h;
 }
 

@@ -59,22 +59,40 @@ void checkDestination(const fs::path& target) {
 
 }  // namespace
 
-void atomicWrite(const fs::path& target, const std::function<void(const fs::path&)>& writeTemp) {
+AtomicFile::AtomicFile(const fs::path& target) : target_(target) {
   checkDestination(target);
-  const fs::path tmp = temporaryPathFor(target);
+  temporary_ = temporaryPathFor(target);
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() {
+  if (!open_) return;
+  open_ = false;
   std::error_code ec;
-  try {
-    writeTemp(tmp);
-  } catch (const std::exception& e) {
-    fs::remove(tmp, ec);
-    fail("cannot write", target, e.what());
-  }
-  fs::rename(tmp, target, ec);
+  fs::remove(temporary_, ec);
+}
+
+void AtomicFile::commit() {
+  std::error_code ec;
+  fs::rename(temporary_, target_, ec);
   if (ec) {
     const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    fail("cannot write", target, "rename of the temporary file failed: " + why);
+    discard();
+    fail("cannot write", target_, "rename of the temporary file failed: " + why);
   }
+  open_ = false;
+}
+
+void atomicWrite(const fs::path& target, const std::function<void(const fs::path&)>& writeTemp) {
+  AtomicFile file(target);
+  try {
+    writeTemp(file.temporary());
+  } catch (const std::exception& e) {
+    file.discard();
+    fail("cannot write", target, e.what());
+  }
+  file.commit();
 }
 
 void atomicWriteBytes(const fs::path& target, const std::vector<uint8_t>& bytes) {

@@ -8,6 +8,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
@@ -16,7 +17,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <cerrno>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -115,8 +118,11 @@ ExrPixelType pixelTypeOf(Imf::PixelType t) {
 
 }  // namespace
 
-void writeExr(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
-              const Metadata& metadata, const Metadata& own, const ExrWriteOptions& options) {
+namespace {
+
+Imf::Header exrHeader(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
+                      const Metadata& metadata, const Metadata& own, const ExrWriteOptions& options,
+                      const std::map<std::string, double>& numbers) {
   if (width <= 0 || height <= 0)
     fail("cannot write EXR", target, "image size " + std::to_string(width) + "x" + std::to_string(height));
   if (slices.empty()) fail("cannot write EXR", target, "no channels");
@@ -134,31 +140,157 @@ void writeExr(const fs::path& target, int width, int height, const std::vector<E
   const Imath::Box2i data(Imath::V2i(ox, oy), Imath::V2i(ox + width - 1, oy + height - 1));
   Imf::Header header(display, data);
   header.compression() = imfCompression(options.compression);
-  Imf::FrameBuffer frame;
   for (const ExrSlice& s : slices) {
     if (s.name.empty() || header.channels().findChannel(s.name))
       fail("cannot write EXR", target, "empty or duplicate channel name '" + s.name + "'");
     header.channels().insert(s.name, Imf::Channel(imfType(s.type)));
-    // (Slice::Make offsets the base so that the data window's first pixel is at s.base)
-    frame.insert(s.name, Imf::Slice::Make(imfType(s.type), s.base, data, s.xStride, s.yStride));
   }
   const Imf::Header plain = header;  // before any metadata: what is reserved
-  for (const Metadata* md : {&metadata, &own})
+  for (const Metadata* md : {&metadata, &own})  // (the writer's own keys win over the user's)
     for (const auto& [key, value] : *md) {
       if (reservedAttribute(plain, key))
         fail("cannot write EXR", target, "metadata key '" + key + "' is a reserved EXR attribute");
       header.insert(key, Imf::StringAttribute(value));
     }
-  const int fileThreads = exrFileThreads(options.threads);
-  atomicWrite(target, [&](const fs::path& tmp) {
+  for (const auto& [key, value] : numbers) {
+    if (reservedAttribute(plain, key) || header.find(key) != header.end())
+      fail("cannot write EXR", target, "number key '" + key + "' is a reserved EXR attribute or metadata key");
+    header.insert(key, Imf::DoubleAttribute(value));
+  }
+  return header;
+}
+
+/// The file offset of DOUBLE attribute `name`'s value in the header of the EXR at `path`,
+/// found by walking the header's attributes as the file format lays them out (after the
+/// magic number and version: name, type name, 32-bit size, value; an empty name ends it).
+uint64_t doubleAttributeOffset(std::FILE* f, const std::string& name) {
+  if (std::fseek(f, 8, SEEK_SET) != 0) throw Error("cannot seek in the header");
+  auto readString = [&] {
+    std::string s;
+    for (int c; (c = std::fgetc(f)) != 0;) {
+      if (c == EOF || s.size() > 1024) throw Error("header ends inside an attribute name");
+      s.push_back(char(c));
+    }
+    return s;
+  };
+  while (true) {
+    const std::string attr = readString();
+    if (attr.empty()) throw Error("no attribute '" + name + "' in the header");
+    const std::string type = readString();
+    unsigned char b[4];
+    if (std::fread(b, 1, 4, f) != 4) throw Error("header ends inside attribute '" + attr + "'");
+    const uint32_t size = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+    if (attr == name) {
+      if (type != "double" || size != 8) throw Error("attribute '" + name + "' is not a double");
+      return uint64_t(std::ftell(f));
+    }
+    if (std::fseek(f, long(size), SEEK_CUR) != 0) throw Error("cannot seek in the header");
+  }
+}
+
+}  // namespace
+
+struct ExrWriter::State {
+  AtomicFile file;
+  Imf::Header header;
+  int fileThreads = 0;
+  std::unique_ptr<Imf::OutputFile> out;
+  std::map<std::string, double> numbers;
+  State(const fs::path& target, Imf::Header h, int threads) : file(target), header(std::move(h)), fileThreads(threads) {}
+};
+
+ExrWriter::ExrWriter(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
+                     const Metadata& metadata, const Metadata& own, const ExrWriteOptions& options,
+                     const std::map<std::string, double>& numbers)
+    : height_(height) {
+  Imf::Header header = exrHeader(target, width, height, slices, metadata, own, options, numbers);
+  state_ = std::make_unique<State>(target, std::move(header), exrFileThreads(options.threads));
+  state_->numbers = numbers;
+  try {
     // ZIP compression of a 1080p plate's layers takes longer than rendering it on one
     // thread; OpenEXR compresses its blocks in parallel on its pool (the bytes do not
-    // depend on the thread count), and the whole frame goes in one writePixels call so
+    // depend on the thread count), and a run of many rows goes in one writePixels call so
     // that every block of it can be in flight.
-    Imf::OutputFile file(tmp.c_str(), header, fileThreads);
-    file.setFrameBuffer(frame);
-    file.writePixels(height);
-  });
+    state_->out = std::make_unique<Imf::OutputFile>(state_->file.temporary().c_str(), state_->header, state_->fileThreads);
+  } catch (const std::exception& e) {
+    fail("cannot write", target, e.what());
+  }
+}
+
+ExrWriter::~ExrWriter() = default;
+
+void ExrWriter::setSlices(const std::vector<ExrSlice>& slices) {
+  const Imath::Box2i data = state_->header.dataWindow();
+  Imf::FrameBuffer frame;
+  // (Slice::Make offsets the base so that the data window's first pixel is at s.base)
+  for (const ExrSlice& s : slices)
+    frame.insert(s.name, Imf::Slice::Make(imfType(s.type), s.base, data, s.xStride, s.yStride));
+  state_->out->setFrameBuffer(frame);
+}
+
+void ExrWriter::writeRows(int rows) {
+  if (rows <= 0) return;
+  if (written_ + rows > height_)
+    fail("cannot write", state_->file.target(), std::to_string(written_ + rows) + " rows of " + std::to_string(height_));
+  try {
+    state_->out->writePixels(rows);
+  } catch (const std::exception& e) {
+    fail("cannot write", state_->file.target(), e.what());
+  }
+  written_ += rows;
+}
+
+void ExrWriter::setNumber(const std::string& name, double value) {
+  const auto it = state_->numbers.find(name);
+  if (it == state_->numbers.end()) throw Error("EXR number '" + name + "' was not declared");
+  it->second = value;
+}
+
+void ExrWriter::commit() {
+  const fs::path& target = state_->file.target();
+  if (written_ != height_)
+    fail("cannot write", target, "only " + std::to_string(written_) + " of " + std::to_string(height_) + " rows written");
+  try {
+    state_->out.reset();  // writes the chunk offsets and closes the file
+    if (!state_->numbers.empty()) {
+      std::FILE* f = std::fopen(state_->file.temporary().c_str(), "r+b");
+      if (!f) throw Error(std::strerror(errno));
+      bool ok = true;
+      try {
+        for (const auto& [name, value] : state_->numbers) {
+          const uint64_t at = doubleAttributeOffset(f, name);
+          uint64_t bits;
+          std::memcpy(&bits, &value, 8);
+          unsigned char b[8];
+          for (int i = 0; i < 8; ++i) b[i] = uint8_t(bits >> (8 * i));  // little-endian, as the format is
+          ok = ok && std::fseek(f, long(at), SEEK_SET) == 0 && std::fwrite(b, 1, 8, f) == 8;
+        }
+      } catch (...) {
+        std::fclose(f);
+        throw;
+      }
+      const int writeErrno = errno;
+      const bool closed = std::fclose(f) == 0;
+      if (!ok || !closed) throw Error(std::strerror(ok ? errno : writeErrno));
+    }
+  } catch (const std::exception& e) {
+    fail("cannot write", target, e.what());
+  }
+  state_->file.commit();
+}
+
+void writeExr(const fs::path& target, int width, int height, const std::vector<ExrSlice>& slices,
+              const Metadata& metadata, const Metadata& own, const ExrWriteOptions& options) {
+  ExrWriter writer(target, width, height, slices, metadata, own, options);
+  writer.setSlices(slices);
+  writer.writeRows(height);
+  writer.commit();
+}
+
+uint16_t halfBits(float v) { return half(v).bits(); }
+
+uint32_t uintSample(float x) {
+  return !(x > 0.f) ? 0u : x >= 4294967296.f ? 4294967295u : uint32_t(std::nearbyint(x));
 }
 
 // ---- reading ----
@@ -313,15 +445,12 @@ std::string fullName(const std::string& layer, const std::string& channel) {
 // the nearest whole number (ties to even), saturated, NaN to 0.
 std::vector<uint16_t> toHalfBits(const std::vector<float>& v) {
   std::vector<uint16_t> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) out[i] = half(v[i]).bits();
+  for (size_t i = 0; i < v.size(); ++i) out[i] = io::halfBits(v[i]);
   return out;
 }
 std::vector<uint32_t> toUint(const std::vector<float>& v) {
   std::vector<uint32_t> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) {
-    const float x = v[i];
-    out[i] = !(x > 0.f) ? 0u : x >= 4294967296.f ? 4294967295u : uint32_t(std::nearbyint(x));
-  }
+  for (size_t i = 0; i < v.size(); ++i) out[i] = io::uintSample(v[i]);
   return out;
 }
 
