@@ -312,26 +312,24 @@ int main(int argc, char** argv) {
       opt.isa = clouds::parseIsa(isa);
       opt.progress = [&](float f) { bar("render", f); };
       opt.crop = crop;
-      clouds::renderPlate(frame, *textures, plate, opt);
-
-      // the preview first: the EXR writer then copies the plate's buffers, which the next frame reuses
-      clouds::Image8 preview;
-      if (!previewOut.empty()) preview = clouds::compositePreview(frame, plate);
+      // The EXR is written while the plate renders, band by band: "write" below is what is
+      // left of it after the render (the last rows, the header's numbers, the rename) and
+      // the preview.
+      const auto tr = std::chrono::steady_clock::now();
+      clouds::renderPlateExr(out, frame, *textures, plate, opt, exrOptions);
       const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
       const clouds::RenderTimings timings = plate.timings;
       const std::string kernel = plate.kernel;
-      const auto tw = std::chrono::steady_clock::now();
-      if (sequence) clouds::writePlateExr(out, frame, plate, exrOptions);
-      else clouds::writePlateExr(out, frame, std::move(plate), exrOptions);
       if (!previewOut.empty()) {
         try {
-          clouds::writePng(previewOut, preview);
+          clouds::writePng(previewOut, clouds::compositePreview(frame, plate));
         } catch (...) {
           std::filesystem::remove(out);  // all or nothing
           throw;
         }
       }
-      const double writeSecs = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
+      const double writeSecs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count() - renderSeconds;
       ++done;
       const double texSecs = std::chrono::duration<double>(t1 - (sequence ? tf : t0)).count();
       const int ds = frame.clouds.downsample;

@@ -82,7 +82,8 @@ TEST_F(PlateExr, DefaultLayersAreTheCompositorsInTheirTypes) {
     const ExrLayer rgba = readExrLayer(p, "", nullptr, nullptr, &md);
     EXPECT_TRUE(sameBits(rgba.pixels, plate.rgba));
     EXPECT_EQ(md.at("libclouds:scene"), sceneToJson(oneFrameScene()));
-    EXPECT_EQ(md.at("libclouds:density_samples"), "123456");
+    EXPECT_EQ(header.numbers.at("libclouds:density_samples"), 123456.0);
+    EXPECT_EQ(header.numbers.at("libclouds:render_seconds"), 0.25);
     EXPECT_TRUE(sameBits(readExrLayer(p, "cloud_distance", nullptr, nullptr).pixels, plate.cloudDistance));
     // the matte: 1 - alpha rounded to the nearest half
     const ExrLayer t = readExrLayer(p, "transmittance", nullptr, nullptr);

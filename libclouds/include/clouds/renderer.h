@@ -69,6 +69,13 @@ struct RenderOptions {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool empty() const { return x1 <= x0 || y1 <= y0; }
   } crop;
+  /// Called as rows [y0, y1) of the plate (row 0 = top) are final in every layer, so that a
+  /// writer can compress and write them while the rest renders: from any thread, each row
+  /// once, before renderPlate returns; the plate's size and buffers are set before the first
+  /// call. A plate without a terrain or crop reports its bands as they are upscaled, in about
+  /// row order (its tiles are then rendered in rows, top first; the order changes no bit);
+  /// a terrain plate or a crop reports all its rows once, at the end.
+  std::function<void(int y0, int y1)> rowsDone;
 };
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).
@@ -200,13 +207,22 @@ struct PlateExrOptions {
 /// Write the plate as a layered OpenEXR: by default RGBA (the cloud plate), transmittance.Y,
 /// cloud_distance.Z, and with a terrain beauty.RGBA, depth.Z, cloud_shadow.Y (`options`
 /// choose the layers, samples.Y among them, and the compression); the scene (JSON), render
-/// time and sample count in the header. Atomic: a failure leaves no file; an unwritable
+/// time and sample count in the header (the DOUBLE attributes libclouds:render_seconds and
+/// libclouds:density_samples). Atomic: a failure leaves no file; an unwritable
 /// path throws clouds::Error naming it.
 void writePlateExr(const std::filesystem::path& path, const Scene& scene, const Plate& plate,
                    const PlateExrOptions& options = {});
-/// The same, consuming the plate's buffers instead of copying them (a 1080p plate holds
-/// 58 MiB of floats: this keeps the peak memory of a render-and-write at one copy).
+/// The same, releasing the plate's buffers once written.
 void writePlateExr(const std::filesystem::path& path, const Scene& scene, Plate&& plate,
                    const PlateExrOptions& options = {});
+
+/// renderPlate into `plate`, writing the EXR that writePlateExr would write of it while it
+/// renders: each band of rows is compressed and written as soon as it is final, so that the
+/// write overlaps the render rather than following it (a plate with a terrain, or a crop, is
+/// written after its render). A bad path or layer list fails before the render; a failed
+/// render or write leaves no file. The plate keeps its buffers (for a preview, or the next
+/// frame of a sequence).
+void renderPlateExr(const std::filesystem::path& path, const Scene& scene, const TextureSet& textures, Plate& plate,
+                    const RenderOptions& options = {}, const PlateExrOptions& exrOptions = {});
 
 }  // namespace clouds

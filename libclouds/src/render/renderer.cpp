@@ -18,6 +18,7 @@
 #include <memory>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -143,6 +144,12 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     plate.cloudShadow.clear();
     plate.cache.clear();
   }
+  plate.x0 = plate.y0 = 0;
+  plate.displayWidth = scene.width;
+  plate.displayHeight = scene.height;
+  // rows reported band by band as they are upscaled (RenderOptions::rowsDone); a terrain
+  // plate's rows are final only after its full-resolution pass, a crop's once cut out
+  const bool streamRows = options.rowsDone && !scene.terrain && !cropped;
   plate.kernel = std::string(isaName(resolveIsa(options.isa))) + (fixed ? ", original switches" : ", general");
   const size_t full = size_t(scene.width) * scene.height;
   RenderTimings& timings = plate.timings;
@@ -166,7 +173,7 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     // The plate's (zero-filled) vectors are allocated by other tasks while the tiles render
     // (those of a reused plate of this size are kept as they are); the last one lets the
     // upscale start on the bands whose tiles are done.
-    BandedUpscale upscale(img, tile, tilesX, plate);
+    BandedUpscale upscale(img, tile, tilesX, plate, streamRows ? options.rowsDone : std::function<void(int, int)>());
     tbb::task_group allocate;
     std::vector<std::vector<float>*> layers = {&plate.rgba, &plate.volumeAlpha, &plate.cloudDistance, &plate.samples};
     if (terrain) layers.insert(layers.end(), {&plate.beauty, &plate.depth, &plate.cloudShadow});
@@ -179,7 +186,12 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     // Every worker takes the next tile of the costliest-first order until none is left, so
     // that the last tiles to finish are cheap ones and no core waits on a long horizon
     // tile at the end (the tiles are independent: the order changes no bit).
-    const std::vector<int> order = tileOrder(job.camera, img.width, img.height, tile, tilesX, tilesY);
+    //
+    // A writer streaming the rows out wants them top first: then the tiles go in rows (tiles
+    // are small, so the cores still finish within about one tile of each other).
+    std::vector<int> order(static_cast<size_t>(tiles));
+    if (streamRows) std::iota(order.begin(), order.end(), 0);
+    else order = tileOrder(job.camera, img.width, img.height, tile, tilesX, tilesY);
     std::atomic<int> next{0};
     tbb::parallel_for(0, tbb::this_task_arena::max_concurrency(), [&](int) {
       for (int k = next++; k < tiles; k = next++) {
@@ -223,9 +235,6 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     }
   };
   inArena(work);
-  plate.x0 = plate.y0 = 0;
-  plate.displayWidth = scene.width;
-  plate.displayHeight = scene.height;
   if (cropped) {
     // the box out of every layer the render made
     const int cw = crop.x1 - crop.x0, ch = crop.y1 - crop.y0;
@@ -244,6 +253,7 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   }
   plate.densitySamples = densityTotal * (scene.clouds.temporal ? scene.clouds.frames : 1);
   plate.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.rowsDone && !streamRows) options.rowsDone(0, plate.height);
 }
 
 }  // namespace clouds

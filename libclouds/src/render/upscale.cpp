@@ -50,8 +50,9 @@ void upscaleSourceSpan(int o0, int o1, int s, int d, int& i0, int& i1) {
   }
 }
 
-BandedUpscale::BandedUpscale(const CloudImage& image, int tile, int tilesX, Plate& plate)
-    : image_(image), plate_(plate), tile_(tile), tilesX_(tilesX) {
+BandedUpscale::BandedUpscale(const CloudImage& image, int tile, int tilesX, Plate& plate,
+                             std::function<void(int, int)> bandDone)
+    : image_(image), plate_(plate), tile_(tile), tilesX_(tilesX), bandDone_(std::move(bandDone)) {
   const int sw = image.width, sh = image.height, dw = plate.width, dh = plate.height;
   const bool same = sw == dw && sh == dh;
   const int tileRows = (sh + tile - 1) / tile;
@@ -123,6 +124,7 @@ void BandedUpscale::tryRun(int band) {
     if (rowTiles_[size_t(r)].load() != tilesX_) return;
   if (claimed_[size_t(band)].exchange(true)) return;
   run(b);
+  if (bandDone_ && b.y1 > b.y0) bandDone_(b.y0, b.y1);
 }
 
 void BandedUpscale::run(const Band& b) {

@@ -9,6 +9,7 @@
 // operations as before, so the bits do not depend on when or where a band runs.
 #pragma once
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -43,7 +44,9 @@ class BandedUpscale {
  public:
   /// `tile`: the tile side (tile row r holds image rows [r*tile, (r+1)*tile)); `tilesX` tiles
   /// per tile row; the plate's size is plate.width x plate.height.
-  BandedUpscale(const CloudImage& image, int tile, int tilesX, Plate& plate);
+  /// `bandDone(y0, y1)`, if set, is called after each band's rows are upscaled.
+  BandedUpscale(const CloudImage& image, int tile, int tilesX, Plate& plate,
+                std::function<void(int y0, int y1)> bandDone = {});
   ~BandedUpscale();
 
   void tileDone(int tileRow);
@@ -74,6 +77,7 @@ class BandedUpscale {
   const CloudImage& image_;
   Plate& plate_;
   int tile_, tilesX_;
+  std::function<void(int, int)> bandDone_;
   std::vector<Band> bands_;
   std::vector<Tap> taps_;       ///< per output column: the bilinear source columns and weight
   std::vector<int> nearestX_;  ///< per output column: the nearest source column
