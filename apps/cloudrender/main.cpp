@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   int threads = 0, tile = 16;
   std::string isa = "auto", rangeText, blendText, cropText;
   double fps = 24;
-  bool quiet = false, skipExisting = false, noTextureCache = false;
+  bool quiet = false, skipExisting = false, noTextureCache = false, writeAfter = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
       ->check(CLI::ExistingFile);
   CLI::Option* output =
@@ -123,6 +123,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   app.add_option("--tile", tile, "tile size in cloud pixels (the result does not depend on it)")
       ->check(CLI::Range(1, 4096));
+  app.add_flag("--write-after", writeAfter,
+               "write the EXR after the render rather than band by band while it renders (the same file; the "
+               "summary's render time is then the render alone)");
   app.add_option("--isa", isa, "kernel instruction set (the result does not depend on it)")
       ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
   std::string compression = clouds::exrCompressionName(clouds::PlateExrOptions{}.compression), aovs = "default";
@@ -316,7 +319,12 @@ int main(int argc, char** argv) {
       // left of it after the render (the last rows, the header's numbers, the rename) and
       // the preview.
       const auto tr = std::chrono::steady_clock::now();
-      clouds::renderPlateExr(out, frame, *textures, plate, opt, exrOptions);
+      if (writeAfter) {
+        clouds::renderPlate(frame, *textures, plate, opt);
+        clouds::writePlateExr(out, frame, plate, exrOptions);
+      } else {
+        clouds::renderPlateExr(out, frame, *textures, plate, opt, exrOptions);
+      }
       const double renderSeconds = plate.renderSeconds, densitySamples = plate.densitySamples;
       const clouds::RenderTimings timings = plate.timings;
       const std::string kernel = plate.kernel;

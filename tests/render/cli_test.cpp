@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -261,6 +262,22 @@ TEST_F(CloudrenderCli, AovsAndCompressionChooseTheLayersAndTheMethod) {
   ASSERT_EQ(exitStatus(r), 0) << r.output;
   EXPECT_EQ(exrCompressionByte(dir / "w.exr"), 8);  // DWAA_COMPRESSION
   EXPECT_NE(clouds::readExrLayer(dir / "w.exr", "", nullptr, nullptr).pixels, main.pixels);
+}
+
+// --write-after writes the file that the band-by-band write does, after the render.
+TEST_F(CloudrenderCli, WriteAfterGivesTheSameLayers) {
+  const std::string tiny = "--width 48 --height 30 --steps 8 -q --aovs all --tile 4 ";
+  ASSERT_EQ(exitStatus(run(tiny + "-o " + (dir / "s.exr").string())), 0);
+  ASSERT_EQ(exitStatus(run(tiny + "--write-after -o " + (dir / "a.exr").string())), 0);
+  for (const char* layer : {"", "transmittance", "cloud_distance", "samples"}) {
+    SCOPED_TRACE(layer);
+    const clouds::ExrLayer s = clouds::readExrLayer(dir / "s.exr", layer, nullptr, nullptr);
+    const clouds::ExrLayer a = clouds::readExrLayer(dir / "a.exr", layer, nullptr, nullptr);
+    EXPECT_EQ(s.type, a.type);
+    ASSERT_EQ(s.pixels.size(), a.pixels.size());
+    EXPECT_EQ(std::memcmp(s.pixels.data(), a.pixels.data(), s.pixels.size() * sizeof(float)), 0);
+  }
+  EXPECT_TRUE(dirHasOnly({"s.exr", "a.exr"}));
 }
 
 TEST_F(CloudrenderCli, BadAovsOrCompressionIsAnErrorAndNoFile) {
