@@ -44,3 +44,19 @@ endif()
 if(TARGET xsimd)
   set_target_properties(xsimd PROPERTIES INTERFACE_LINK_LIBRARIES "")
 endif()
+
+# OpenVDB (Debian's libopenvdb-dev) for libclouds_vdb and cloudvdb only; optional. Found by
+# hand: its FindOpenVDB.cmake brings its own FindTBB and FindOpenEXR, which would shadow the
+# config packages found above.
+find_path(OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OPENVDB_LIBRARY openvdb)
+find_package(Imath CONFIG QUIET)
+if(OPENVDB_INCLUDE_DIR AND OPENVDB_LIBRARY AND TARGET Imath::Imath)
+  add_library(clouds_openvdb INTERFACE IMPORTED)
+  set_target_properties(clouds_openvdb PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${OPENVDB_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${OPENVDB_LIBRARY};TBB::tbb;Imath::Imath")
+  set(CLOUDS_HAVE_OPENVDB ON)
+else()
+  message(STATUS "OpenVDB not found (libopenvdb-dev): no libclouds_vdb, cloudvdb or their tests")
+  set(CLOUDS_HAVE_OPENVDB OFF)
+endif()

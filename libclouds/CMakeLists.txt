@@ -55,3 +55,16 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libcloudsConfig.cmake
 # at run time). -ffp-contract=off above keeps FMA out, so every build rounds alike.
 include(${PROJECT_SOURCE_DIR}/cmake/KernelFlags.cmake)
 clouds_kernel_flags(src)
+
+# libclouds_vdb: the cloud layer as an OpenVDB file (clouds/vdb.h). A library of its own, so
+# that libclouds does not load OpenVDB and its dependencies into every process.
+if(CLOUDS_HAVE_OPENVDB)
+  add_library(clouds_vdb SHARED ${CMAKE_CURRENT_SOURCE_DIR}/vdb/cloud_vdb.cpp)
+  add_library(libclouds::vdb ALIAS clouds_vdb)
+  target_include_directories(clouds_vdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_options(clouds_vdb PRIVATE -Wall -Wextra)
+  target_link_libraries(clouds_vdb PUBLIC clouds PRIVATE clouds_openvdb)
+  target_link_options(clouds_vdb PRIVATE "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map")
+  set_target_properties(clouds_vdb PROPERTIES OUTPUT_NAME clouds_vdb VERSION ${PROJECT_VERSION} EXPORT_NAME vdb)
+  install(TARGETS clouds_vdb EXPORT libcloudsTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()

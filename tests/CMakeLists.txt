@@ -13,7 +13,7 @@ function(clouds_test_area area)
     CLOUDS_SEED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/seed-assets"
     CLOUDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CLOUDS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  foreach(_app cloudrender noisebake cloudcheck cloudstitch)
+  foreach(_app cloudrender noisebake cloudcheck cloudstitch cloudvdb)
     if(TARGET ${_app})
       string(TOUPPER ${_app} _APP)
       target_compile_definitions(clouds_tests_${area} PRIVATE CLOUDS_${_APP}="$<TARGET_FILE:${_app}>")
@@ -25,11 +25,17 @@ function(clouds_test_area area)
     ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
 endfunction()
 
-foreach(area model noise io render terrain check)
+foreach(area model noise io render terrain check query)
   clouds_test_area(${area})
 endforeach()
 # The EXR tests read headers with OpenEXR itself, not only through libclouds' reader.
 target_link_libraries(clouds_tests_io PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(clouds_tests_query PRIVATE OpenEXR::OpenEXR)
+# The VDB export read back with OpenVDB itself, and opened by its own tools (vdb_print).
+if(CLOUDS_HAVE_OPENVDB)
+  clouds_test_area(vdb)
+  target_link_libraries(clouds_tests_vdb PRIVATE clouds_vdb clouds_openvdb)
+endif()
 
 # The GLSL port on this machine's GL (llvmpipe in CI) against cloudcheck (tests/gpu/port_suite_test.cpp).
 if(TARGET cloudgpu_port)

@@ -12,7 +12,8 @@ jobs="${JOBS:-$(nproc)}"
 
 packages=(build-essential cmake pkg-config libglm-dev libopenexr-dev libopenimageio-dev openimageio-tools
   libtbb-dev libembree-dev libgtest-dev libbenchmark-dev libxsimd-dev libhwy-dev nlohmann-json3-dev libcli11-dev
-  libepoxy-dev libegl-mesa0 libgl1-mesa-dri)  # the last three: the GLSL port, headless on Mesa's llvmpipe
+  libepoxy-dev libegl-mesa0 libgl1-mesa-dri  # these three: the GLSL port, headless on Mesa's llvmpipe
+  libopenvdb-dev libboost-dev libopenvdb-tools python3-openvdb)  # cloudvdb, and OpenVDB's own tools in its test
 # the farm test (tests/farm) runs a one-node Slurm
 [ "$mode" = test ] && packages+=(slurmctld slurmd slurm-client munge)
 missing=()

@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   std::optional<float> timeS;
   std::optional<uint32_t> seed;
   int threads = 0, tile = 16;
-  std::string isa = "auto", rangeText, blendText, cropText;
+  std::string isa = "auto", rangeText, blendText, cropText, projection = "pinhole";
   double fps = 24;
   bool quiet = false, skipExisting = false, noTextureCache = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   app.add_option("--tile", tile, "tile size in cloud pixels (the result does not depend on it)")
       ->check(CLI::Range(1, 4096));
+  app.add_option("--projection", projection,
+                 "pinhole (the scene's camera), latlong (a 2:1 sky dome, OpenEXR envmap layout, +Y up; the height "
+                 "defaults to width / 2) or cubemap (OpenEXR cube layout N x 6N; the height defaults to 6 x width)")
+      ->capture_default_str();
   app.add_option("--isa", isa, "kernel instruction set (the result does not depend on it)")
       ->check(CLI::IsMember({"auto", "scalar", "sse4", "avx2", "avx512"}));
   std::string compression = clouds::exrCompressionName(clouds::PlateExrOptions{}.compression), aovs = "default";
@@ -182,6 +186,15 @@ int main(int argc, char** argv) {
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
     if (width) scene.width = *width;
     if (height) scene.height = *height;
+    const clouds::Projection proj = parsed("--projection", [&] { return clouds::parseProjection(projection); });
+    // a sky dome's height follows from its width unless given (and its width from the height)
+    if (proj == clouds::Projection::LatLong) {
+      if (!height) scene.height = std::max(1, scene.width / 2);
+      else if (!width) scene.width = 2 * scene.height;
+    } else if (proj == clouds::Projection::CubeMap) {
+      if (!height) scene.height = 6 * scene.width;
+      else if (!width) scene.width = std::max(1, scene.height / 6);
+    }
     if (steps) {
       if (*steps > 256 && scene.clouds.integration != clouds::Integration::Convergent)
         throw clouds::Error("--steps: " + std::to_string(*steps) +
@@ -312,6 +325,7 @@ int main(int argc, char** argv) {
       opt.isa = clouds::parseIsa(isa);
       opt.progress = [&](float f) { bar("render", f); };
       opt.crop = crop;
+      opt.projection = proj;
       clouds::renderPlate(frame, *textures, plate, opt);
 
       // the preview first: the EXR writer then copies the plate's buffers, which the next frame reuses

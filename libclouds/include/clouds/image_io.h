@@ -96,6 +96,8 @@ struct ExrWriteOptions {
   /// top). displayWidth 0: the whole frame, data window = display window.
   int originX = 0, originY = 0;
   int displayWidth = 0, displayHeight = 0;
+  /// The header's `envmap` attribute (OpenEXR's Envmap): -1 none, 0 latitude-longitude, 1 cube.
+  int envmap = -1;
 };
 
 /// writeVolumeExr with a compression and thread count of its own.

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,30 @@ struct RenderPerturbation {
   }
 };
 
+/// How a plate's pixels map to directions. Pinhole is the scene's camera (SHADER.md 3); the
+/// two sky-dome layouts follow OpenEXR's environment-map conventions (ImfEnvmap.h, the
+/// `envmap` header attribute the plate's EXR then carries), +Y up, around the camera:
+/// LatLong is 2N x N, pixel (0, 0) at latitude +pi/2 and longitude +pi; CubeMap is N x 6N,
+/// the faces +X, -X, +Y, -Y, +Z, -Z from top to bottom. The envmap's right-handed frame is
+/// the scene's left-handed Unity frame with x negated (as Unity's own FBX export converts),
+/// so the map reads as the scene's camera sees it: its centre column (longitude 0) looks
+/// along the scene's +z, the scene's +x lies to the right of it. docs/QUERY.md has the formulas.
+enum class Projection { Pinhole, LatLong, CubeMap };
+/// "pinhole", "latlong", "cubemap".
+const char* projectionName(Projection p);
+/// Parse a projection name; throws clouds::Error on an unknown one.
+Projection parseProjection(const std::string& name);
+/// The world direction (unit, scene frame) of an environment map's pixel position (x, y) in
+/// OpenEXR's convention (pixel centres at integers, (0, 0) the top left) for a map of
+/// width x height (LatLong or CubeMap). In double, rounded once to float.
+Float3 envmapDirection(Projection p, int width, int height, double x, double y);
+/// The directions the renderer marches for every cloud-image pixel of `scene` under
+/// `projection` (3 floats per pixel, row-major, row 0 = top, over the
+/// (width / downsample) x (height / downsample) cloud image): each pixel's centre mapped to
+/// the full plate's pixel position it covers. Pinhole: the camera's own rays. Throws
+/// clouds::Error where the plate's size does not fit the layout (2:1, 1:6).
+std::vector<float> projectionRays(const Scene& scene, Projection projection);
+
 struct RenderOptions {
   Isa isa = Isa::Auto;    ///< kernel instruction set (the result does not depend on it)
   int threads = 0;        ///< 0: all cores (the result does not depend on it)
@@ -69,6 +94,14 @@ struct RenderOptions {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     bool empty() const { return x1 <= x0 || y1 <= y0; }
   } crop;
+  /// The mapping of pixels to directions (Pinhole: the scene's camera). A sky dome (LatLong,
+  /// CubeMap) needs a plate of its layout's shape and a scene without a terrain.
+  Projection projection = Projection::Pinhole;
+  /// Caller-supplied rays, overriding the projection: a unit direction (scene frame) per
+  /// cloud-image pixel, 3 floats each, row-major, row 0 = top (projectionRays' layout), all
+  /// from the scene's camera. The jitter, frames and upscale are the plate's as ever. Empty:
+  /// the projection's rays. Read while the render runs; the caller keeps it alive.
+  std::span<const float> rays;
 };
 
 /// Where a render's wall time went, in seconds (0 for a stage that did not run).
@@ -140,6 +173,7 @@ struct Plate {
   double renderSeconds = 0;
   double densitySamples = 0;         ///< total density evaluations of the render
   std::string kernel;                ///< the tile kernel that ran, e.g. "avx512, original switches"
+  Projection projection = Projection::Pinhole;  ///< RenderOptions::projection (the EXR's envmap attribute)
   RenderTimings timings;
   PlateCache cache;                  ///< for the next render into this plate
 };

@@ -5,6 +5,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfCompression.h>
 #include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfEnvmapAttribute.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
@@ -149,6 +150,8 @@ void writeExr(const fs::path& target, int width, int height, const std::vector<E
         fail("cannot write EXR", target, "metadata key '" + key + "' is a reserved EXR attribute");
       header.insert(key, Imf::StringAttribute(value));
     }
+  if (options.envmap == 0 || options.envmap == 1)
+    header.insert("envmap", Imf::EnvmapAttribute(options.envmap == 0 ? Imf::ENVMAP_LATLONG : Imf::ENVMAP_CUBE));
   const int fileThreads = exrFileThreads(options.threads);
   atomicWrite(target, [&](const fs::path& tmp) {
     // ZIP compression of a 1080p plate's layers takes longer than rendering it on one

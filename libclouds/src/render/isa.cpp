@@ -70,6 +70,10 @@ ShadowFunction selectShadowFunction(Isa isa) {
   return pick(isa, shadowFunction_scalar, shadowFunction_sse4, shadowFunction_avx2, shadowFunction_avx512);
 }
 
+QueryKernels selectQueryKernels(Isa isa) {
+  return pick(isa, queryKernels_scalar, queryKernels_sse4, queryKernels_avx2, queryKernels_avx512);
+}
+
 MathProbeFunction selectMathProbeFunction(Isa isa) {
   return pick(isa, mathProbeFunction_scalar, mathProbeFunction_sse4, mathProbeFunction_avx2, mathProbeFunction_avx512);
 }

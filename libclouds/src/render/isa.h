@@ -1,6 +1,7 @@
-// The one place that picks the instruction set of the tile and cloud-shadow kernels (STYLE.md 5).
+// The one place that picks the instruction set of the tile, cloud-shadow and query kernels (STYLE.md 5).
 #pragma once
 #include "clouds/renderer.h"
+#include "query/query_job.h"
 #include "render/tile_job.h"
 
 namespace clouds {
@@ -18,6 +19,10 @@ ShadowFunction shadowFunction_scalar();
 ShadowFunction shadowFunction_sse4();
 ShadowFunction shadowFunction_avx2();
 ShadowFunction shadowFunction_avx512();
+QueryKernels queryKernels_scalar();
+QueryKernels queryKernels_sse4();
+QueryKernels queryKernels_avx2();
+QueryKernels queryKernels_avx512();
 /// The float vocabulary of the kernels on given inputs (render/math_probe.h), for tests:
 /// out[k n + i] is operation k of (x[i], y[i]), k < kMathProbeOps.
 inline constexpr int kMathProbeOps = 21;
@@ -32,6 +37,8 @@ MathProbeFunction mathProbeFunction_avx512();
 TileKernels selectTileKernels(Isa isa);
 /// The cloud-shadow kernel of an ISA, chosen the same way.
 ShadowFunction selectShadowFunction(Isa isa);
+/// The query kernels of an ISA (clouds/query.h), chosen the same way.
+QueryKernels selectQueryKernels(Isa isa);
 /// The math probe of an ISA, chosen the same way.
 MathProbeFunction selectMathProbeFunction(Isa isa);
 

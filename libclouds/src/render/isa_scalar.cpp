@@ -1,4 +1,4 @@
-// The tile and cloud-shadow kernels built for one instruction set: scalar (see render/isa.cpp for the choice).
+// The tile, cloud-shadow and query kernels built for one instruction set: scalar (see render/isa.cpp for the choice).
 
 #define CLOUDS_ISA_NAMESPACE isa_base
 
@@ -6,6 +6,7 @@
 #include "render/math_probe.h"
 #include "render/shadow_kernel.h"
 #include "render/tile_kernel.h"
+#include "query/query_kernel.h"
 
 namespace clouds {
 
@@ -14,6 +15,8 @@ TileKernels tileKernels_scalar() {
           &kernel::renderTileLanes<kernel::ScalarLanes, kernel::OriginalSwitches>};
 }
 ShadowFunction shadowFunction_scalar() { return &kernel::cloudShadowLanes<kernel::ScalarLanes>; }
+
+QueryKernels queryKernels_scalar() { return kernel::queryKernelsOf<kernel::ScalarLanes>(); }
 
 MathProbeFunction mathProbeFunction_scalar() { return &kernel::mathProbeLanes<kernel::ScalarLanes>; }
 

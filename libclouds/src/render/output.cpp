@@ -39,7 +39,14 @@ Image8 compositePreview(const Scene& scene, const Plate& plate) {
       float bg[3] = {0, 0, 0};
       switch (scene.background.kind) {
         case BackgroundKind::Sky: {
-          auto c = skyColor(kernel::cameraDirection(cam, (x + 0.5) / w, 1.0 - (y + 0.5) / h));
+          kernel::Vec3<float> d;
+          if (plate.projection == Projection::Pinhole) {
+            d = kernel::cameraDirection(cam, (x + 0.5) / w, 1.0 - (y + 0.5) / h);
+          } else {  // a sky dome: the sky in the map's own directions
+            const Float3 e = envmapDirection(plate.projection, plate.displayWidth, plate.displayHeight, x + plate.x0, y + plate.y0);
+            d = {e[0], e[1], e[2]};
+          }
+          auto c = skyColor(d);
           bg[0] = c.x, bg[1] = c.y, bg[2] = c.z;
           break;
         }
@@ -177,6 +184,7 @@ void writeLayers(const std::filesystem::path& path, const Scene& scene, const Pl
   ExrWriteOptions w;
   w.compression = options.compression;
   w.threads = options.threads;
+  w.envmap = plate.projection == Projection::LatLong ? 0 : plate.projection == Projection::CubeMap ? 1 : -1;
   if (plate.displayWidth > 0 && (plate.displayWidth != plate.width || plate.displayHeight != plate.height)) {
     // a crop: its box as the data window of the whole frame's display window
     w.originX = plate.x0, w.originY = plate.y0;

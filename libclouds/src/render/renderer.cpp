@@ -86,6 +86,33 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
                 "," + std::to_string(crop.y1) + " is not inside the " + std::to_string(scene.width) + "x" +
                 std::to_string(scene.height) + " plate");
   const auto t0 = std::chrono::steady_clock::now();
+  // the rays: the pinhole camera's (formed in the tile kernel), the caller's or a projection's
+  const int ds = scene.clouds.downsample;
+  const int imageWidth = std::max(1, scene.width / ds), imageHeight = std::max(1, scene.height / ds);
+  std::vector<float> projected;
+  const float* rays = nullptr;
+  if (!options.rays.empty()) {
+    const size_t n = size_t(imageWidth) * imageHeight;
+    if (options.rays.size() != 3 * n)
+      throw Error("RenderOptions::rays has " + std::to_string(options.rays.size()) + " floats, expected 3 per pixel of the " +
+                  std::to_string(imageWidth) + "x" + std::to_string(imageHeight) + " cloud image (" +
+                  std::to_string(3 * n) + ")");
+    for (size_t i = 0; i < n; ++i) {
+      const float* d = &options.rays[3 * i];
+      const double len = std::sqrt(double(d[0]) * d[0] + double(d[1]) * d[1] + double(d[2]) * d[2]);
+      if (!(std::fabs(len - 1.0) <= 1e-3))
+        throw Error("RenderOptions::rays: ray " + std::to_string(i) + " is not a finite unit vector");
+    }
+    rays = options.rays.data();
+  } else if (options.projection != Projection::Pinhole) {
+    projected = projectionRays(scene, options.projection);
+    rays = projected.data();
+  }
+  if (rays && scene.terrain)
+    throw Error(std::string("a terrain is drawn through the pinhole camera only (") +
+                (options.rays.empty() ? std::string("projection ") + projectionName(options.projection)
+                                      : std::string("caller-supplied rays")) +
+                " with a scene terrain)");
   kernel::ShaderUniforms u = kernel::computeUniforms(scene);
   perturbUniforms(options.perturbation, u);
   const TileKernels kernels = selectTileKernels(options.isa);
@@ -99,9 +126,8 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   PaddedTextures padded;
   kernel::ShaderTextures tx;
   inArena([&] { tx = makeShaderTextures(textures, padded); });
-  const int ds = scene.clouds.downsample;
   // (released once upscaled, below)
-  auto image = std::make_unique<CloudImage>(std::max(1, scene.width / ds), std::max(1, scene.height / ds));
+  auto image = std::make_unique<CloudImage>(imageWidth, imageHeight);
   CloudImage& img = *image;
   double densityTotal = 0;
   const CloudParams& c = scene.clouds;
@@ -113,7 +139,7 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
   inArena([&] { plan = makeMarchPlan(u, textures, gridStorage); });
   TileJob job{&u, &tx, plan, makeCameraFrame(scene.camera, scene.width, scene.height), img.width, img.height,
               c.temporal ? c.frames : 1, c.seed, c.jitter == Jitter::Off ? 0 : (c.jitter == Jitter::White ? 1 : 2),
-              nullptr, nullptr,
+              rays, nullptr, nullptr,
               img.rgba.data(), img.volumeAlpha.data(), img.cloudDistance.data(), img.samples.data()};
 
   // the compile-time variant where the plate's switches allow it (kernel/switches.h)
@@ -143,6 +169,7 @@ void renderPlate(const Scene& scene, const TextureSet& textures, Plate& plate, c
     plate.cloudShadow.clear();
     plate.cache.clear();
   }
+  plate.projection = options.rays.empty() ? options.projection : Projection::Pinhole;
   plate.kernel = std::string(isaName(resolveIsa(options.isa))) + (fixed ? ", original switches" : ", general");
   const size_t full = size_t(scene.width) * scene.height;
   RenderTimings& timings = plate.timings;

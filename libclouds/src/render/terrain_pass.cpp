@@ -15,6 +15,7 @@
 #include "kernel/geometry.h"
 #include "render/isa.h"
 #include "render/sky.h"
+#include "render/sun_segment.h"
 #include "render/tile_kernel.h"
 #include "terrain/heightfield.h"
 #include "terrain/terrain.h"
@@ -24,19 +25,6 @@ namespace clouds {
 namespace {
 
 using L = kernel::ScalarLanes;
-
-/// Distances along d from point p (world) to the shell at altitude alt, in double (the robust
-/// quadratic of kernel/geometry.h); false when the line misses it.
-bool shellRoots(const kernel::ShaderUniforms& u, const double p[3], const double d[3], double alt, double& t0,
-                double& t1) {
-  const auto [a, bh, c] = kernel::shellQuadratic(u, p, d, alt);
-  const double D = bh * bh - a * c;
-  if (D < 0) return false;
-  const double s = std::sqrt(D), q = bh > 0 ? -(bh + s) : -(bh - s);
-  t0 = std::min(q / a, c / q);
-  t1 = std::max(q / a, c / q);
-  return true;
-}
 
 constexpr int kShadowMapSize = 256;
 
@@ -85,9 +73,7 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
   shadow_.dx = (hi[0] - lo[0]) / float(n - 1);
   shadow_.dz = (hi[2] - lo[2]) / float(n - 1);
   shadow_.transmittance.assign(size_t(n) * n, 1.f);
-  const double sun[3] = {u.sunDir.x, u.sunDir.y, u.sunDir.z};
-  if (sun[1] <= 0.0 || u.density == 0.f) return;  // no sun through the layer (the ground is unlit by it anyway)
-  const double rIn = u.cloudHeightMin, rOut = u.cloudHeightMax;
+  if (!sunShadowsAtAll(u)) return;  // no sun through the layer (the ground is unlit by it anyway)
   const ShadowFunction kernel = selectShadowFunction(isa);
   // One row of the map per task: the segments in double (scalar), the density samples in
   // the ISA's lanes (render/shadow_kernel.h); the arrays are padded to whole packets.
@@ -105,12 +91,7 @@ TerrainPass::TerrainPass(const Scene& scene, const kernel::ShaderUniforms& u, co
       const double p[3] = {x, terrain_->heightAt(x, z), z};
       row->px[i] = float(p[0]), row->py[i] = float(p[1]), row->pz[i] = float(p[2]);
       row->enter[i] = 0.f, row->step[i] = 0.f;
-      double a0, a1, b0, b1;
-      if (i >= n || !shellRoots(u, p, sun, rOut, b0, b1) || b1 <= 0) continue;  // the layer is not above
-      const double enter = shellRoots(u, p, sun, rIn, a0, a1) && a1 > 0 ? a1 : 0.0;  // leave the inner shell
-      if (b1 <= enter) continue;
-      row->enter[i] = float(enter);
-      row->step[i] = float((b1 - enter) / ShadowJob::kSteps);
+      if (i < n) sunSegment(u, p, row->enter[i], row->step[i]);  // (0, 0 where the layer is not above)
     }
     kernel(ShadowJob{&u, &tx, padded, row->px, row->py, row->pz, row->enter, row->step, row->out});
     std::copy(row->out, row->out + n, shadow_.transmittance.begin() + size_t(j) * n);

@@ -25,6 +25,9 @@ struct TileJob {
   int32_t frames;         ///< jittered frames averaged per pixel
   uint32_t seed;
   int32_t jitter;         ///< 0 off, 1 white, 2 blue
+  /// null: the pinhole camera's rays; else a unit direction per cloud-image pixel, 3 floats
+  /// each, row-major (RenderOptions::rays, a projection's)
+  const float* rays;
   DepthFunction depth;    ///< null: every ray sees the sky (no terrain)
   const void* depthContext;
   // outputs, width*height pixels, row 0 = top

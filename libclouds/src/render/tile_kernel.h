@@ -76,12 +76,24 @@ void renderTileLanes(const TileJob& job, int x0, int y0, int x1, int y1) {
       // compiler vectorises at the build's width with the same IEEE operations. (The pixel
       // forms again from j rather than read back from px/py: a vector load of what scalar
       // stores just wrote stalls.)
-      for (int j = 0; j < W; ++j) {
-        const int x = std::min(xs + j % PW, x1 - 1), y = std::min(ys + j / PW, y1 - 1);
-        Vec3<float> d = cameraDirection(job.camera, (x + 0.5) / job.width, 1.0 - (y + 0.5) / job.height);
-        rdx[j] = d.x, rdy[j] = d.y, rdz[j] = d.z;
-        pxf[j] = float(x), pyf[j] = float(y);
-        first[j] = skyDepth;
+      if (job.rays) {
+        // the caller's rays (or a projection's): read, not formed (a loop of its own, so that
+        // the pinhole loop below stays the vectorised one it was)
+        for (int j = 0; j < W; ++j) {
+          const int x = std::min(xs + j % PW, x1 - 1), y = std::min(ys + j / PW, y1 - 1);
+          const float* d = job.rays + (size_t(y) * job.width + x) * 3;
+          rdx[j] = d[0], rdy[j] = d[1], rdz[j] = d[2];
+          pxf[j] = float(x), pyf[j] = float(y);
+          first[j] = skyDepth;
+        }
+      } else {
+        for (int j = 0; j < W; ++j) {
+          const int x = std::min(xs + j % PW, x1 - 1), y = std::min(ys + j / PW, y1 - 1);
+          Vec3<float> d = cameraDirection(job.camera, (x + 0.5) / job.width, 1.0 - (y + 0.5) / job.height);
+          rdx[j] = d.x, rdy[j] = d.y, rdz[j] = d.z;
+          pxf[j] = float(x), pyf[j] = float(y);
+          first[j] = skyDepth;
+        }
       }
       for (int j = 0; j < W; ++j)
         for (double& s : sum[j]) s = 0;
