@@ -5,6 +5,7 @@
 #include "clouds/image.h"
 #include "clouds/image_io.h"
 #include "clouds/noise.h"
+#include "clouds/query.h"
 #include "clouds/renderer.h"
 #include "clouds/scene.h"
 #include "clouds/terrain.h"
