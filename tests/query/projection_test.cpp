@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfInputFile.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -136,6 +137,7 @@ TEST(Projection, LatLongPixelsAreThePinholePixelsOfTheirDirections) {
     return err / n;
   };
   const double right = compare(false), mirrored = compare(true);
+  std::printf("lat-long vs pinhole: mean alpha difference %.4f, mirrored map %.4f\n", right, mirrored);
   EXPECT_LT(right, 0.02);
   EXPECT_GT(mirrored, 4 * right);
 }

@@ -287,11 +287,14 @@ TEST(QuerySegments, ConvergedConvergesAndTheMarchAgreesWithIt) {
     last = err;
   }
   EXPECT_LT(last / total, 0.02);
-  // the march's own rule (128 steps, left sums) lands near the converged answer
-  const std::vector<float> march = tauOf(SegmentRule::March, 0);
-  double diff = 0;
-  for (size_t i = 0; i < n; ++i) diff += std::fabs(march[i] - ref[i]);
-  EXPECT_LT(diff / total, 0.25);
+  // the march's own rule (128 steps, left sums) lands near the converged answer (compared as
+  // transmittance: the float alpha of an opaque march reaches 1, where -ln T is infinite)
+  std::vector<float> march(n);
+  q.transmittance({x0, y0, z0, x1, y1, z1}, {march}, SegmentRule::March);
+  double diff = 0, lit = 0;
+  for (size_t i = 0; i < n; ++i) diff += std::fabs(march[i] - std::exp(-double(ref[i]))), lit += std::exp(-double(ref[i]));
+  EXPECT_LT(diff / n, 0.03);
+  EXPECT_LT(lit / n, 0.97) << "some light must be taken out";
 }
 
 TEST(QueryErrors, BadInputIsAClearError) {
