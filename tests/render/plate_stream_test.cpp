@@ -58,6 +58,16 @@ TEST_F(PlateStream, StreamedFileIsTheFinishedPlatesFile) {
     EXPECT_TRUE(clouds::testing::fileBytes(path("streamed.exr")) == clouds::testing::fileBytes(path("after.exr")));
     EXPECT_EQ(listing(), (std::vector<std::string>{"after.exr", "streamed.exr"}));
   }
+  // a sky dome: its header's envmap attribute too
+  Scene dome = s;
+  dome.width = 64, dome.height = 32;
+  RenderOptions o;
+  o.projection = Projection::LatLong;
+  Plate plate;
+  renderPlateExr(path("streamed.exr"), dome, *textures, plate, o);
+  EXPECT_EQ(plate.projection, Projection::LatLong);
+  writePlateExr(path("after.exr"), dome, plate);
+  EXPECT_TRUE(clouds::testing::fileBytes(path("streamed.exr")) == clouds::testing::fileBytes(path("after.exr")));
 }
 
 // A terrain plate and a crop are final only at the end: written after the render, the same file.

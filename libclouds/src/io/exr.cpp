@@ -5,6 +5,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfCompression.h>
 #include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfEnvmapAttribute.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
@@ -152,6 +153,8 @@ Imf::Header exrHeader(const fs::path& target, int width, int height, const std::
         fail("cannot write EXR", target, "metadata key '" + key + "' is a reserved EXR attribute");
       header.insert(key, Imf::StringAttribute(value));
     }
+  if (options.envmap == 0 || options.envmap == 1)
+    header.insert("envmap", Imf::EnvmapAttribute(options.envmap == 0 ? Imf::ENVMAP_LATLONG : Imf::ENVMAP_CUBE));
   for (const auto& [key, value] : numbers) {
     if (reservedAttribute(plain, key) || header.find(key) != header.end())
       fail("cannot write EXR", target, "number key '" + key + "' is a reserved EXR attribute or metadata key");

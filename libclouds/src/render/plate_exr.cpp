@@ -131,6 +131,7 @@ ExrWriteOptions fileWriteOptions(const Plate& plate, const PlateExrOptions& opti
   ExrWriteOptions w;
   w.compression = options.compression;
   w.threads = options.threads;
+  w.envmap = plate.projection == Projection::LatLong ? 0 : plate.projection == Projection::CubeMap ? 1 : -1;
   if (plate.displayWidth > 0 && (plate.displayWidth != plate.width || plate.displayHeight != plate.height)) {
     // a crop: its box as the data window of the whole frame's display window
     w.originX = plate.x0, w.originY = plate.y0;
@@ -291,6 +292,7 @@ void renderPlateExr(const std::filesystem::path& path, const Scene& scene, const
   // the header is of the plate's size and frame, before a row of it exists
   plate.width = scene.width, plate.height = scene.height;
   plate.x0 = plate.y0 = 0, plate.displayWidth = scene.width, plate.displayHeight = scene.height;
+  plate.projection = options.rays.empty() ? options.projection : Projection::Pinhole;  // (the envmap attribute)
   PlateExrStream stream(path, scene, plate, false, exrOptions);
   RenderOptions o = options;
   o.rowsDone = [&](int y0, int y1) {
