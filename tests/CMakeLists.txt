@@ -28,6 +28,7 @@ endfunction()
 foreach(area model noise io render terrain check)
   clouds_test_area(${area})
 endforeach()
+add_subdirectory(docs)  # links and wording of the documents (tests/docs/CMakeLists.txt)
 # The EXR tests read headers with OpenEXR itself, not only through libclouds' reader.
 target_link_libraries(clouds_tests_io PRIVATE OpenEXR::OpenEXR)
 
