@@ -5,7 +5,7 @@
 // gathers. With two registers per value the out-of-order core has two independent chains to
 // interleave where one register's chain leaves its ports idle, and the march's per-step
 // uniform work (the any/none tests, the loop's branches, the deferred light's rows) is paid
-// once per more lanes. Measured on one Zen 3 core (bench/README.md, twelfth session), the
+// once per more lanes. Measured on one Zen 3 core (bench/README.md, commit 9ca49b3), the
 // default plate: AVX2 0.49 s with one register -> 0.455 s with two -> 0.42 s with four (32
 // lanes); SSE4 0.84 s -> 0.68 s -> 0.64 s. Every operation is the base lane type's operation
 // on each register, so the bits are the base width's, and thus the scalar reference's
