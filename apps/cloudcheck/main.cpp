@@ -25,7 +25,7 @@ const char* kExitCodes =
     "warns likewise (idiff's rules; every comparison is strict). The defaults suit a GPU cross-check of the\n"
     "exact modes: GPU fixed-point texture filtering alone leaves ~0.06% of pixels more than 0.01 off, so\n"
     "--warn 0.01/--warnpercent 0.25 allows four times that, --fail 0.02/--failpercent 0.5 eight times at\n"
-    "twice the size, and --hardfail 0.25 catches a single grossly wrong pixel (README, section cloudcheck).\n"
+    "twice the size, and --hardfail 0.25 catches a single grossly wrong pixel (docs/CLOUDCHECK.md).\n"
     "\n"
     "Allowance (docs/CLOUDCHECK.md): a one-ulp difference can flip a discontinuous decision of the march\n"
     "(big-step back-up, early stop, coverage threshold) and move an isolated pixel of a correct port by up to\n"

@@ -88,7 +88,7 @@ vec3 sphereHitFloat(vec3 ro, vec3 rd, float radius) {
 }
 
 // The default "robust" form: the quadratic's constant term from altitude differences, in
-// double, so that the distance stays right at planet scale (README, "Shell intersections").
+// double, so that the distance stays right at planet scale (docs/DECISIONS.md, "Shell intersections").
 float shellDistance(vec3 rd, double alt) {
   double R = double(u.sphereSize);
   dvec3 q = dvec3(u.cameraPos) - dvec3(u.zeroPoint);

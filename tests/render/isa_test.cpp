@@ -1,4 +1,4 @@
-// Every SIMD width gives the scalar reference's bits (SHADER.md's contract; README policy).
+// Every SIMD width gives the scalar reference's bits (SHADER.md's contract; docs/SIMD.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

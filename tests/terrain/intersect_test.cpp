@@ -188,7 +188,7 @@ TEST(TerrainIntersect, PacketsOfEveryWidthGiveTheBitsOfSingleRays) {
         ++hits;
         // The same bits: Embree's packet kernels and its single-ray kernel intersect a grid
         // with the same operations, and the normal is computed here from the same hit. The
-        // renderer's same-bits policy across lane widths (README) relies on this.
+        // renderer's same-bits policy across lane widths (docs/SIMD.md) relies on this.
         EXPECT_EQ(th[k], t1) << "n=" << n << " lane " << k;
         EXPECT_EQ(nx[k], n1[0]);
         EXPECT_EQ(ny[k], n1[1]);

@@ -83,7 +83,7 @@ struct CheckPlate {
 };
 
 /// idiff-style thresholds on absolute differences of premultiplied gamma-space values.
-/// The defaults suit a GPU cross-check of the exact modes (README "cloudcheck" says why):
+/// The defaults suit a GPU cross-check of the exact modes (docs/CLOUDCHECK.md says why):
 /// GPU fixed-point texture filtering alone leaves ~0.06% of pixels more than 0.01 off.
 struct CheckThresholds {
   double warn = 0.01;          ///< a pixel is "over warn" when any channel differs by more

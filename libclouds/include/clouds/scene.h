@@ -22,7 +22,7 @@ enum class Jitter { Off, White, Blue };
 enum class SphereIntersection { Robust, GpuFloat };
 /// How a march step adds to the pixel: "reference" (the original: alpha = the sample's
 /// density, so the result depends on the step count) or "convergent" (step-size-independent
-/// Beer transmittance and energy-conserving in-step scattering; see README).
+/// Beer transmittance and energy-conserving in-step scattering; see docs/DECISIONS.md).
 enum class Integration { Reference, Convergent };
 
 /// Every user parameter of SHADER.md section 1 (the `clouds` object of a scene file).

@@ -81,7 +81,7 @@ std::vector<uint8_t> horizonMaskFromCamera(const CameraParams& camera, int width
   std::vector<uint8_t> mask(size_t(width) * height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
-      // the renderer's own pixel-centre ray (README: camera rays); its y is the sine of the elevation
+      // the renderer's own pixel-centre ray (docs/DECISIONS.md: camera rays); its y is the sine of the elevation
       const auto d = kernel::cameraDirection(frame, (x + 0.5) / width, 1.0 - (y + 0.5) / height);
       mask[size_t(y) * width + x] = std::abs(double(d.y)) < sinBand;
     }

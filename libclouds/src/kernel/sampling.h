@@ -109,7 +109,7 @@ inline typename L::F sample3D(const VolumeView& vol, int level, const Vec3<typen
   // a/b: x0/x0 + 1, then the y and z offsets (a10 = (x0, y0 + 1, z0)); a quad's bytes are
   // (x0, y0), (x0, y0 + 1), (x0 + 1, y0), (x0 + 1, y0 + 1).
   // Two gathers rather than four: the march waits on them (AVX-512 plate 3 % faster for
-  // twice the bytes, which the caches hold as well: see README "Data layouts").
+  // twice the bytes, which the caches hold as well: see docs/SIMD.md, "Data layouts").
   F a00, b00, a10, b10, a01, b01, a11, b11;
   gatherQuadU8(tx, at((iz0 << sh) + iy0), a00, a10, b00, b10);
   gatherQuadU8(tx, at((iz1 << sh) + iy0), a01, a11, b01, b11);
