@@ -2,7 +2,7 @@
 """Time-vs-error plot of bench_accuracy's CSV (see bench/ACCURACY.md).
 
     python3 bench/accuracy_plot.py DIR/accuracy.csv DIR/accuracy.png [--metric common_rmse]
-                                   [--preset "convergent s32 ds2 off"]
+                                   [--preset "convergent s32 ds2 off"] [--summary]
 (rows of family "preset", from bench_accuracy --preset FILE, are highlighted too.)
 
 Left panel: every point (one marker per scene, colour per integration mode), the original
@@ -10,7 +10,8 @@ default of each scene as a black-edged star. Right panel: each configuration ave
 scenes (time: geometric mean of time / the scene's default time; error: mean of the metric),
 one marker per parameter family (downsample x jitter frames, light variants, the march's big
 steps / early termination switches; the exact references are ds1 jitter off), the Pareto front
-as a line, the default and the preset (when named) highlighted. Both axes log.
+as a line, the default and the preset (when named) highlighted. Both axes log. --summary draws the right panel
+alone, small enough for the documents (tools/gallery.sh).
 """
 import argparse
 import csv
@@ -35,6 +36,8 @@ def label(r):
         s += " nobig"
     if r.get("early_termination", "0.99") != "0.99":
         s += f" et{r['early_termination']}"
+    if float(r.get("light_cutoff", "0") or 0) > 0:  # (else a cutoff point would be averaged with its twin)
+        s += f" lc{r['light_cutoff']}"
     if r["family"] == "preset":
         s += " (preset file)"
     return s
@@ -69,6 +72,7 @@ def main():
     ap.add_argument("--metric", default="common_rmse",
                     help="error column: {own,common,orig}_{rmse,relmse,maxabs,flip} (default common_rmse)")
     ap.add_argument("--preset", default=None, help="configuration label to highlight, as in accuracy.md")
+    ap.add_argument("--summary", action="store_true", help="only the panel averaged over the scenes, small")
     a = ap.parse_args()
 
     rows = list(csv.DictReader(open(a.csv)))
@@ -81,8 +85,12 @@ def main():
     colours = {"reference": "tab:blue", "convergent": "tab:orange"}
     default = {r["scene"]: r for r in rows if r["is_default"] == "1"}
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(16, 7))
-    for i, sc in enumerate(scenes):
+    if a.summary:
+        fig, ax2 = plt.subplots(figsize=(10, 5), dpi=100)
+        ax1 = None
+    else:
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(16, 7))
+    for i, sc in enumerate(scenes if ax1 else []):
         for mode, col in colours.items():
             pts = [r for r in rows if r["scene"] == sc and r["mode"] == mode]
             ax1.scatter([float(r["time_s"]) for r in pts], [max(float(r[m]), floor) for r in pts],
@@ -94,14 +102,15 @@ def main():
                         edgecolors="black", zorder=5)
         front = pareto([(float(r["time_s"]), max(float(r[m]), floor), r) for r in rows if r["scene"] == sc])
         ax1.plot([p[0] for p in front], [p[1] for p in front], "-", lw=0.8, c="grey", alpha=0.7)
-    ax1.set_xscale("log")
-    ax1.set_yscale("log")
-    ax1.set_xlabel("median wall time of a plate (s)")
-    ax1.set_ylabel(m)
-    ax1.set_title(f"every point ({rows[0]['width']}x{rows[0]['height']}); star: the original default; "
-                  "grey: per-scene Pareto front", fontsize=9)
-    ax1.legend(fontsize=6, ncol=2)
-    ax1.grid(True, which="both", alpha=0.2)
+    if ax1:
+        ax1.set_xscale("log")
+        ax1.set_yscale("log")
+        ax1.set_xlabel("median wall time of a plate (s)")
+        ax1.set_ylabel(m)
+        ax1.set_title(f"every point ({rows[0]['width']}x{rows[0]['height']}); star: the original default; "
+                      "grey: per-scene Pareto front", fontsize=9)
+        ax1.legend(fontsize=6, ncol=2)
+        ax1.grid(True, which="both", alpha=0.2)
 
     # aggregate per configuration over scenes
     agg = defaultdict(list)
@@ -124,7 +133,12 @@ def main():
                             label=f"{f} ({mode})")
     front = pareto(pts)
     ax2.plot([p[0] for p in front], [p[1] for p in front], "-", c="black", lw=1.2, label="Pareto front")
+    last = None
     for p in front:
+        # small: label the front's points only where they stand apart (a label per x octave)
+        if a.summary and last is not None and p[0] < last * 2:
+            continue
+        last = p[0]
         ax2.annotate(label(p[2]), (p[0], p[1]), fontsize=6, xytext=(4, 3), textcoords="offset points")
     for p in pts:
         if p[2]["is_default"] == "1":
@@ -139,11 +153,15 @@ def main():
     ax2.set_yscale("log")
     ax2.set_xlabel("time / the default's time (geometric mean over scenes)")
     ax2.set_ylabel(f"mean {m} over scenes")
-    ax2.set_title("configurations averaged over the scenes", fontsize=9)
-    ax2.legend(fontsize=6, ncol=2)
+    ax2.set_title(f"configurations averaged over the {len(scenes)} scenes"
+                  + (f" ({rows[0]['width']}x{rows[0]['height']})" if a.summary else ""), fontsize=9)
+    if a.summary:
+        ax2.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    else:
+        ax2.legend(fontsize=6, ncol=2)
     ax2.grid(True, which="both", alpha=0.2)
     fig.tight_layout()
-    fig.savefig(a.png, dpi=130)
+    fig.savefig(a.png, dpi=100 if a.summary else 130)
     print(f"wrote {a.png}")
 
 
