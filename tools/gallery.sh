@@ -42,7 +42,7 @@ publish() { mv -f "$1" "$images/$2"; echo "gallery: $images/$2 ($(( $(stat -c %s
 plate() {
   local name=$1; shift
   "$render" "$@" -q -o "$work/$name.exr" --preview "$work/$name.png" >/dev/null
-  oiiotool "$work/$name.png" --resize "$thumb" -o "$work/$name.small.png"
+  oiiotool --nosoftwareattrib "$work/$name.png" --resize "$thumb" -o "$work/$name.small.png"
   publish "$work/$name.small.png" "$name.png"
 }
 plate default
@@ -68,7 +68,7 @@ ok=$(verdict "$work/port.exr" "$work/heat-ok.png")
 bug=$(verdict "$work/port-bug.exr" "$work/heat-bug.png")
 echo "gallery: correct port: $ok"
 echo "gallery: powder-sign: $bug"
-oiiotool "$work/heat-ok.png" "$work/heat-bug.png" --mosaic:pad=12 2x1 -o "$work/heatmaps.png"
+oiiotool --nosoftwareattrib "$work/heat-ok.png" "$work/heat-bug.png" --mosaic:pad=12 2x1 -o "$work/heatmaps.png"
 # (the error of a plate is noise at every scale: 96 colours keep the log ramp and a third of the bytes)
 python3 tools/gallery_figures.py shrink "$work/heatmaps.png" --colors 96
 publish "$work/heatmaps.png" port-heatmaps.png
