@@ -1,3 +1,3 @@
-add_executable(cloudrender main.cpp frame_range.cpp)
+add_executable(cloudrender main.cpp frame_range.cpp crop_box.cpp)
 target_link_libraries(cloudrender PRIVATE clouds CLI11::CLI11)
 install(TARGETS cloudrender RUNTIME DESTINATION bin)

@@ -2,7 +2,7 @@
 #include "frame_range.h"
 
 #include <cctype>
-#include <cstdio>
+#include <cstdint>
 #include <limits>
 
 #include "clouds/error.h"
@@ -65,11 +65,11 @@ std::string expandFramePattern(const std::string& pattern, int frame, const std:
   while (end < pattern.size() && pattern[end] == '#') ++end;
   if (pattern.find('#', end) != std::string::npos)
     throw clouds::Error(what + ": \"" + pattern + "\" has more than one run of '#' (one marks the frame number)");
-  const int width = int(end - start);
-  char buf[32];
-  if (frame < 0) std::snprintf(buf, sizeof buf, "-%0*d", width, -frame);
-  else std::snprintf(buf, sizeof buf, "%0*d", width, frame);
-  return pattern.substr(0, start) + buf + pattern.substr(end);
+  // zero-padded to the run's length, however long (a fixed buffer cut long runs short, and
+  // with them the frame number); the magnitude in 64 bits, where -INT_MIN fits
+  std::string digits = std::to_string(frame < 0 ? -int64_t(frame) : int64_t(frame));
+  if (digits.size() < end - start) digits.insert(0, end - start - digits.size(), '0');
+  return pattern.substr(0, start) + (frame < 0 ? "-" : "") + digits + pattern.substr(end);
 }
 
 }  // namespace cloudrender

@@ -15,6 +15,7 @@
 #include "clouds/clouds.h"
 #include "clouds/gpu_port.h"
 #include "clouds/image_io.h"
+#include "crop_box.h"
 #include "frame_range.h"
 
 namespace {
@@ -245,14 +246,7 @@ int main(int argc, char** argv) {
         blendText.empty() ? cloudrender::FrameRange{} : cloudrender::parseFrameRange(blendText, "--blend-range");
     clouds::RenderOptions::PixelBox crop;
     if (!cropText.empty()) {
-      int v[4];
-      char tail = 0;
-      if (std::sscanf(cropText.c_str(), "%d,%d,%d,%d%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4)
-        throw clouds::Error("--crop: expected X0,Y0,X1,Y1 (pixels, row 0 = top), got \"" + cropText + "\"");
-      crop = {v[0], v[1], v[2], v[3]};
-      if (crop.empty() || crop.x0 < 0 || crop.y0 < 0 || crop.x1 > scene.width || crop.y1 > scene.height)
-        throw clouds::Error("--crop: " + cropText + " is not a box inside the " + std::to_string(scene.width) + "x" +
-                            std::to_string(scene.height) + " frame");
+      crop = cloudrender::parseCropBox(cropText, scene.width, scene.height);
       if (!previewPath.empty()) throw clouds::Error("--crop: a preview is of a whole frame; render the preview without --crop");
     }
     const clouds::Scene base = scene;

@@ -21,7 +21,6 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -32,6 +31,7 @@
 #include "clouds/error.h"
 #include "clouds/image_io.h"
 #include "clouds/noise.h"
+#include "texture_size.h"
 
 namespace fs = std::filesystem;
 
@@ -218,8 +218,8 @@ class Baker {
   }
 
   std::string alto() {
-    int w = 0, h = 0;
-    std::sscanf(opt_.altoSize.c_str(), "%dx%d", &w, &h);
+    const noisebake::TextureSize altoSize = noisebake::parseTextureSize(opt_.altoSize);
+    const int w = altoSize.width, h = altoSize.height;
     const clouds::ImageF img = timed([&] { return clouds::bakeAlto(w, h, opt_.seed); });
     const std::string size = square(w, h);
     const std::string params = "SHADER.md 2.3 alto; warped anisotropic envelope x ridged fibres";
@@ -266,12 +266,12 @@ int main(int argc, char** argv) {
   app.add_option("--alto-size", opt.altoSize, "alto texture size WxH")
       ->check(CLI::Validator(
           [](std::string& s) -> std::string {
-            static const std::regex re("([0-9]{1,5})x([0-9]{1,5})");
-            std::smatch m;
-            if (!std::regex_match(s, m, re)) return "expected WxH, e.g. 1024x512, got '" + s + "'";
-            const int w = std::stoi(m[1]), h = std::stoi(m[2]);
-            if (w < 1 || h < 1 || w > 16384 || h > 16384) return "W and H must be in [1, 16384], got '" + s + "'";
-            return {};
+            try {
+              noisebake::parseTextureSize(s);
+              return {};
+            } catch (const clouds::Error& e) {
+              return e.what();
+            }
           },
           "WxH"))
       ->capture_default_str();
