@@ -27,6 +27,9 @@ std::unique_ptr<OIIO::ImageInput> open(const fs::path& path) {
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.depth > 1) fail("cannot read image", path, "is a 3D image");
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) fail("cannot read image", path, "empty image");
+  checkDecodedSize("cannot read image", path, double(spec.width) * spec.height * spec.nchannels,
+                   "image " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                       std::to_string(spec.nchannels));
   return in;
 }
 

@@ -5,6 +5,7 @@
 // as clouds::Error naming the key path.
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -140,6 +141,13 @@ Scene demoScene();
 /// The built-in default plate of `cloudrender` with no scene file: the demo settings with
 /// the camera tilted up at scattered cumulus (a pleasant daytime view, weather seed 23).
 Scene defaultScene();
+/// The most a scene's JSON text may hold: a scene is a few KiB nested 4 deep (terrain.procedural
+/// and its values). Longer or deeper text is refused, naming the source, before it is parsed:
+/// JSON values take up to ~20 times their text in memory, and nlohmann::json copies, compares
+/// and prints them recursively, which a text nested thousands deep would run off the stack.
+constexpr size_t kMaxSceneBytes = size_t(1) << 20;
+constexpr int kMaxSceneDepth = 64;
+
 /// Parse a scene from JSON text; `origin` names the source in error messages.
 Scene parseScene(const std::string& json, const std::string& origin = "<scene>",
                  const std::filesystem::path& baseDir = {});

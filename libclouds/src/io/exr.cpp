@@ -23,6 +23,7 @@
 
 #include "clouds/error.h"
 #include "io/atomic_write.h"
+#include "io/exr_header.h"
 #include "io/io_util.h"
 
 namespace clouds::io {
@@ -173,22 +174,15 @@ Metadata stringAttributes(const Imf::Header& header) {
   return md;
 }
 
-// OpenEXR reports a missing file as an errno text inside its own wording; give ours.
-void checkReadable(const fs::path& path) { (void)readFileHead(path, 4); }
+// OpenEXR reports a missing file as an errno text inside its own wording; give ours. And
+// OpenEXR allocates what a header claims before checking it: look at the headers first.
+void checkReadable(const fs::path& path) { checkExrHeaders(path); }
 
 }  // namespace
-
-// Decoded bytes one file byte can stand for: deflate expands at most ~1032:1 and a half
-// channel doubles when read as float; a data window promising more is a damaged header,
-// refused before it is allocated.
-constexpr double kMaxExpansion = 2 * 1100.0;
-constexpr double kAlwaysAllowedBytes = 64.0 * (1 << 20);
 
 ExrPlanes readExr(const fs::path& path, const std::function<bool(const std::string&)>& select,
                   const std::function<void(const ExrPlanes&)>& checkHeader) {
   checkReadable(path);
-  std::error_code ec;
-  const double fileBytes = double(fs::file_size(path, ec));
   ExrPlanes out;
   try {
     Imf::InputFile file(path.c_str(), exrFileThreads(0));  // decompressed on every core, as written
@@ -206,11 +200,9 @@ ExrPlanes readExr(const fs::path& path, const std::function<bool(const std::stri
         out.names.push_back(it.name());
         out.types.push_back(pixelTypeOf(it.channel().type));
       }
-    const double decodedBytes = double(out.width) * out.height * double(out.names.size()) * sizeof(float);
-    if (decodedBytes > kAlwaysAllowedBytes + kMaxExpansion * fileBytes)
-      fail("cannot read EXR", path,
-           "data window " + std::to_string(out.width) + "x" + std::to_string(out.height) +
-               " is too large for the file size (damaged header)");
+    // (a data window promising more than the file can hold is refused before it is allocated)
+    checkDecodedSize("cannot read EXR", path, double(out.width) * out.height * double(out.names.size()),
+                     "data window " + std::to_string(out.width) + "x" + std::to_string(out.height));
     if (checkHeader) checkHeader(out);
     out.planes.resize(out.names.size());
     Imf::FrameBuffer frame;
@@ -363,7 +355,7 @@ void writeLayeredExr(const fs::path& path, int width, int height, const std::vec
 }
 
 ExrWindow readExrWindow(const fs::path& path) {
-  (void)io::readFileHead(path, 4);
+  io::checkExrHeaders(path);
   try {
     Imf::InputFile file(path.c_str());
     const Imath::Box2i dw = file.header().dataWindow(), disp = file.header().displayWindow();

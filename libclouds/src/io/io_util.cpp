@@ -77,6 +77,15 @@ std::vector<uint8_t> readFileHead(const fs::path& path, size_t n) {
   return readUpTo(f.get(), path, n);
 }
 
+void checkDecodedSize(std::string_view action, const fs::path& path, double values, std::string_view what) {
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  const double fileBytes = ec ? 0.0 : double(size);
+  if (values > kReadAllowanceValues + kValuesPerFileByte * fileBytes)
+    fail(action, path,
+         std::string(what) + " is too large for the file's " + std::to_string(ec ? 0 : size) + " bytes (damaged header)");
+}
+
 std::string lowerExtension(const fs::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });

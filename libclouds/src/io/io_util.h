@@ -21,6 +21,20 @@ std::vector<uint8_t> readFileBytes(const std::filesystem::path& path);
 /// The file's first `n` bytes (fewer if it is shorter); throws like readFileBytes.
 std::vector<uint8_t> readFileHead(const std::filesystem::path& path, size_t n);
 
+/// How many texel values (width x height x channels, whatever their type) a reader allocates
+/// for a file of `fileBytes` at most: kReadAllowanceValues + kValuesPerFileByte x fileBytes.
+/// No format the readers take stores a value in less than 1/1032 of a byte (deflate's
+/// most, 1032:1; TGA's RLE 1/102, EXR's half or float channels compress less), so a header
+/// promising more texels than that is damaged or hostile: refused before it is allocated.
+/// A read holds at most 8 bytes per value on top of the file (a float plane and an
+/// interleaved copy), so it takes at most 128 MiB + 8800 x the file's size (docs/FUZZING.md).
+inline constexpr double kValuesPerFileByte = 1100;
+inline constexpr double kReadAllowanceValues = 16 << 20;
+/// Throws "<action> '<path>': <what> is too large for the file's N bytes (damaged header)"
+/// when `values` exceeds that bound for the file at `path` (size 0 if it has none).
+void checkDecodedSize(std::string_view action, const std::filesystem::path& path, double values,
+                      std::string_view what);
+
 /// Container formats the readers tell apart.
 enum class FileFormat { Tga, Exr, Other };
 /// Picks the decoder: EXR by its magic number, TGA (which has none) by the extension

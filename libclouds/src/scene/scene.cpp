@@ -247,6 +247,33 @@ struct Writer {
   void vec4(const std::string& k, std::array<float, 4>& v, float, float) { out[k] = v; }
 };
 
+// The limits of scene.h, checked on the text before nlohmann::json sees it: the size, and the
+// nesting depth of arrays and objects outside strings (the parser's own depth is not
+// bounded, and errors that describe a value recurse through it).
+void checkSceneText(const std::string& text, const std::string& origin) {
+  if (text.size() > kMaxSceneBytes)
+    throw Error(origin + ": " + std::to_string(text.size()) + " bytes of JSON, more than a scene may have (" +
+                std::to_string(kMaxSceneBytes) + ")");
+  int depth = 0;
+  bool inString = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxSceneDepth)
+        throw Error(origin + ": JSON nested deeper than " + std::to_string(kMaxSceneDepth) + " levels (at byte " +
+                    std::to_string(i) + ")");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 Scene demoScene() { return Scene{}; }
@@ -285,6 +312,7 @@ void validateScene(const Scene& sIn) {
 }
 
 Scene parseScene(const std::string& text, const std::string& origin, const std::filesystem::path& baseDir) {
+  checkSceneText(text, origin);
   json root;
   try {
     root = json::parse(text);
@@ -364,10 +392,12 @@ Scene parseScene(const std::string& text, const std::string& origin, const std::
 Scene loadScene(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open scene file '" + path.string() + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  // one byte past the limit at most: a huge file (or a device that never ends) is not read whole
+  std::string text(kMaxSceneBytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
   if (in.bad()) throw Error("cannot read scene file '" + path.string() + "'");
-  return parseScene(ss.str(), path.string(), path.parent_path());
+  text.resize(size_t(in.gcount()));
+  return parseScene(text, path.string(), path.parent_path());
 }
 
 std::string sceneToJson(const Scene& sIn) {
