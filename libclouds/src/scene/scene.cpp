@@ -316,7 +316,7 @@ Scene parseScene(const std::string& text, const std::string& origin, const std::
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past double (1e400)
     throw Error(origin + ": malformed JSON: " + e.what());
   }
   Scene s;
