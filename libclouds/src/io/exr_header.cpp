@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr uint32_t kTiledFlag = 0x200, kLongNamesFlag = 0x400, kMultiPartFlag = 0x1000;
+constexpr uint32_t kTiledFlag = 0x200, kMultiPartFlag = 0x1000;
 
 [[noreturn]] void corrupt(const fs::path& path, const std::string& why) { fail("cannot read EXR", path, why); }
 
@@ -207,7 +207,8 @@ void checkExrHeaders(const fs::path& path) {
   if (magic[0] != 0x76 || magic[1] != 0x2f || magic[2] != 0x31 || magic[3] != 0x01) corrupt(path, "not an EXR file");
   const uint32_t version = in.u32("version");
   const bool multiPart = version & kMultiPartFlag, tiled = version & kTiledFlag;
-  const size_t maxName = (version & kLongNamesFlag) ? 255 : 31;
+  // (OpenEXR reads names of up to 255 characters whether or not the long-names bit is set)
+  const size_t maxName = 255;
   for (int header = 0;; ++header) {
     Part part;
     int attributes = 0;
