@@ -3,6 +3,7 @@
 # default plate ("plate") or run the test suite ("test").
 #   tools/setup.sh plate   -> out/plate.exr, out/plate.png, out/textures/
 #   tools/setup.sh test    -> ctest over the whole suite
+#   tools/setup.sh fuzz    -> tests/fuzz/run.sh: every libFuzzer target for a bounded time
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,8 @@ packages=(build-essential cmake pkg-config libglm-dev libopenexr-dev libopenimag
   libepoxy-dev libegl-mesa0 libgl1-mesa-dri)  # the last three: the GLSL port, headless on Mesa's llvmpipe
 # the farm test (tests/farm) runs a one-node Slurm
 [ "$mode" = test ] && packages+=(slurmctld slurmd slurm-client munge)
+# the fuzz targets: clang with libFuzzer and its sanitizer runtimes, llvm-symbolizer for their stacks
+[ "$mode" = fuzz ] && packages+=(clang libclang-rt-dev llvm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -26,6 +29,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
+
+# (their own clang build in build-fuzz, FUZZ_* in the environment: tests/fuzz/run.sh)
+[ "$mode" = fuzz ] && exec tests/fuzz/run.sh
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release ${CMAKE_ARGS:-} >/dev/null
 if [ "$mode" = plate ]; then
@@ -45,7 +51,7 @@ case "$mode" in
     ctest --test-dir "$build" --output-on-failure -j"$jobs" ${CTEST_ARGS:-}
     ;;
   *)
-    echo "usage: tools/setup.sh plate|test" >&2
+    echo "usage: tools/setup.sh plate|test|fuzz" >&2
     exit 2
     ;;
 esac
