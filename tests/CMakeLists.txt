@@ -30,9 +30,6 @@ foreach(area model noise io render terrain check)
 endforeach()
 # The EXR tests read headers with OpenEXR itself, not only through libclouds' reader.
 target_link_libraries(clouds_tests_io PRIVATE OpenEXR::OpenEXR)
-# The fuzz regressions (render/fuzz_regressions_test.cpp) call cloudrender's option parsers.
-target_sources(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender/frame_range.cpp ${PROJECT_SOURCE_DIR}/apps/cloudrender/crop_box.cpp)
-target_include_directories(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender)
 
 # The GLSL port on this machine's GL (llvmpipe in CI) against cloudcheck (tests/gpu/port_suite_test.cpp).
 if(TARGET cloudgpu_port)
@@ -76,3 +73,7 @@ if(TARGET cloudrender AND TARGET cloudcheck AND Python3_Interpreter_FOUND)
       ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   endif()
 endif()
+
+# The fuzz regressions (render/fuzz_regressions_test.cpp) call cloudrender's option parsers.
+target_sources(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender/frame_range.cpp ${PROJECT_SOURCE_DIR}/apps/cloudrender/crop_box.cpp)
+target_include_directories(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender)

@@ -145,6 +145,13 @@ const Regression kRegressions_[] = {
      [](const fs::path& p, const std::vector<uint8_t>&) {
        expectRefused(p, "data window 117440520x1 is too large for the file's", kExrReaders);
      }},
+    {"exr_volume/one-row-zip-block",
+     "a 17302273x1 data window passed the bound, but OpenEXR decodes ZIP in blocks of 16 lines and "
+     "allocated its buffers for 16 such lines (1.1 GB); checkExrHeaders bounds a chunk (a block of "
+     "lines or a tile) as it bounds the data window",
+     [](const fs::path& p, const std::vector<uint8_t>&) {
+       expectRefused(p, "a block of 17302273x16 pixels is too large for the file's", kExrReaders);
+     }},
 };
 
 std::vector<uint8_t> bytesOf(const fs::path& p) { return testing::fileBytes(p); }

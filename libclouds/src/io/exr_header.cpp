@@ -83,9 +83,10 @@ int64_t linesPerChunk(int compression) {
 struct Part {
   bool hasWindow = false, hasDisplay = false, hasTiles = false, hasChunkCount = false;
   int64_t data[4] = {}, display[4] = {};
-  int compression = 0;
+  int compression = 3;  // a header without one gets OpenEXR's default, ZIP
   uint32_t tileWidth = 0, tileHeight = 0;
   int64_t chunkCount = 0;
+  int64_t channels = 0;
 };
 
 /// The bytes of a value of a type OpenEXR reads as a fixed number of bytes whatever the
@@ -150,6 +151,7 @@ void readValue(Cursor& in, const std::string& name, const std::string& type, uin
       if (used + 16 > size) mismatch("longer");
       in.skip(16);
       used += 16;
+      ++part.channels;
     }
     if (used != size) mismatch(std::to_string(used));
   } else if (type == "stringvector") {  // strings, each after its int32 length
@@ -168,7 +170,7 @@ void readValue(Cursor& in, const std::string& name, const std::string& type, uin
 void checkPart(const Part& part, int64_t fileBytes, bool tiled, const fs::path& path) {
   if (!part.hasWindow) return;  // OpenEXR refuses a header without one
   // sides and the data window's place in the display window as ints (what readers compute;
-  // OpenEXR takes a missing display window for the data window)
+  // a header without a display window gets OpenEXR's default, 64x64 at the origin: that fits)
   const int64_t width = part.data[2] - part.data[0] + 1, height = part.data[3] - part.data[1] + 1;
   const int64_t* display = part.hasDisplay ? part.display : part.data;
   const int64_t sides[] = {width, height, display[2] - display[0] + 1, display[3] - display[1] + 1};
@@ -178,17 +180,25 @@ void checkPart(const Part& part, int64_t fileBytes, bool tiled, const fs::path& 
   for (int k = 0; k < 2; ++k)
     if (part.data[k] - display[k] < INT_MIN || part.data[k] - display[k] > INT_MAX)
       corrupt(path, "data window too far from the display window");
-  checkDecodedSize("cannot read EXR", path, double(width) * double(height),
+  const double channels = double(std::max<int64_t>(part.channels, 1));
+  checkDecodedSize("cannot read EXR", path, double(width) * double(height) * channels,
                    "data window " + std::to_string(width) + "x" + std::to_string(height));
-  // the chunk table: one 8-byte offset per chunk, all of them in the file
+  // A chunk (a block of lines or a tile) is decoded in buffers of its whole size, even where it
+  // is larger than the image (16 lines of a 1-line image, a 65536^2 tile over 4 pixels): it too
+  // is bound as the image is. And the chunk table: one 8-byte offset per chunk, all in the file.
+  const bool isTiled = tiled || part.hasTiles;
+  if (isTiled && (part.tileWidth < 1 || part.tileHeight < 1)) corrupt(path, "tiles of 0 pixels");
+  const int64_t lines = linesPerChunk(part.compression);
+  const int64_t chunkWidth = isTiled ? part.tileWidth : width, chunkHeight = isTiled ? part.tileHeight : lines;
+  checkDecodedSize("cannot read EXR", path, double(chunkWidth) * double(chunkHeight) * channels,
+                   (isTiled ? "a tile of " : "a block of ") + std::to_string(chunkWidth) + "x" +
+                       std::to_string(chunkHeight) + " pixels");
   int64_t chunks = 0;
   if (part.hasChunkCount) {
     chunks = part.chunkCount;
-  } else if (tiled || part.hasTiles) {
-    if (part.tileWidth < 1 || part.tileHeight < 1) corrupt(path, "tiles of 0 pixels");
+  } else if (isTiled) {
     chunks = ((width + part.tileWidth - 1) / part.tileWidth) * ((height + part.tileHeight - 1) / part.tileHeight);
   } else {
-    const int64_t lines = linesPerChunk(part.compression);
     chunks = (height + lines - 1) / lines;
   }
   if (chunks < 0 || chunks > fileBytes / 8)

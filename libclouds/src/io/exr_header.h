@@ -16,8 +16,10 @@ namespace clouds::io {
 ///  - every attribute's value fits in the bytes left in the file (a preview's pixels and a
 ///    string vector's strings in the attribute's own bytes);
 ///  - each part's data and display windows are 1 to INT_MAX pixels a side, the data window's
-///    offset in the display window an int too, and the data window holds no more pixels
-///    than io::checkDecodedSize allows for the file's size;
+///    offset in the display window an int too, and the data window holds no more values
+///    (pixels x channels) than io::checkDecodedSize allows for the file's size;
+///  - each part's chunks (blocks of 1 to 256 lines, or tiles), which OpenEXR decodes in
+///    buffers of a whole chunk, are bound as the data window is;
 ///  - each part's chunk table (one 8-byte offset per block of lines or tile of level 0, or
 ///    its chunkCount) fits in the file.
 /// A file that passes may still be damaged: OpenEXR's own checks come next.
