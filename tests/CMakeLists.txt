@@ -80,3 +80,7 @@ if(TARGET cloudrender AND TARGET cloudcheck AND Python3_Interpreter_FOUND)
       ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
   endif()
 endif()
+
+# The fuzz regressions (render/fuzz_regressions_test.cpp) call cloudrender's option parsers.
+target_sources(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender/frame_range.cpp ${PROJECT_SOURCE_DIR}/apps/cloudrender/crop_box.cpp)
+target_include_directories(clouds_tests_render PRIVATE ${PROJECT_SOURCE_DIR}/apps/cloudrender)
