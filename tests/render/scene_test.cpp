@@ -163,3 +163,53 @@ TEST(Scene, BadShortcutSwitchesNameTheKey) {
   s.clouds.early_termination = NAN;
   EXPECT_THROW(validateScene(s), Error);
 }
+
+TEST(Scene, BackgroundKeywordsAndTheirErrors) {
+  EXPECT_EQ(parseScene(R"({"background":"sky"})").background.kind, BackgroundKind::Sky);
+  EXPECT_EQ(parseScene(R"({"background":"gradient"})").background.kind, BackgroundKind::Gradient);
+  EXPECT_EQ(parseScene(R"({"background":"none"})").background.kind, BackgroundKind::None);
+  const Scene img = parseScene(R"({"background":"plates/bg.png"})");
+  EXPECT_EQ(img.background.kind, BackgroundKind::Image);
+  EXPECT_EQ(img.background.image, "plates/bg.png");
+  EXPECT_EQ(parseScene(R"({"background":"bg.exr"})").background.kind, BackgroundKind::Image);
+  // a bare word is a misspelt keyword, not a file
+  const std::string typo = errorOf(R"({"background":"gradiant"})");
+  EXPECT_EQ(typo.rfind("test.json: background: expected \"sky\", \"gradient\", \"none\"", 0), 0u) << typo;
+  EXPECT_NE(typo.find("got \"gradiant\""), std::string::npos) << typo;
+  EXPECT_NE(errorOf(R"({"background":""})").find("background: expected"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"background":3})").find("background: expected"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"background":[1,2]})").find("background: expected"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"background":{"sky":1}})").find("background: expected"), std::string::npos);
+  // every kind round-trips through the file a plate's header carries
+  for (const char* b : {R"("sky")", R"("gradient")", R"("none")", R"([0.5, 0.25, 1])", R"("x/bg.png")"}) {
+    const Scene s = parseScene(std::string(R"({"background":)") + b + "}");
+    const Scene r = parseScene(sceneToJson(s));
+    EXPECT_EQ(r.background.kind, s.background.kind) << b;
+    EXPECT_EQ(r.background.image, s.background.image) << b;
+    EXPECT_EQ(r.background.color, s.background.color) << b;
+  }
+}
+
+TEST(Scene, SkyTurbidityReadsWritesAndNamesItsKey) {
+  EXPECT_EQ(parseScene("{}").sky.turbidity, 2.f);
+  EXPECT_EQ(defaultScene().sky.turbidity, 2.f);
+  const Scene s = parseScene(R"({"sky":{"turbidity":6.5}})");
+  EXPECT_EQ(s.sky.turbidity, 6.5f);
+  EXPECT_EQ(parseScene(sceneToJson(s)).sky.turbidity, 6.5f);
+  EXPECT_EQ(errorOf(R"({"sky":{"turbidity":1.5}})"), "test.json: sky.turbidity: expected a number in [2, 10], got 1.5");
+  EXPECT_EQ(errorOf(R"({"sky":{"turbidity":12}})"), "test.json: sky.turbidity: expected a number in [2, 10], got 12");
+  EXPECT_EQ(errorOf(R"({"sky":{"turbidity":"clear"}})"),
+            "test.json: sky.turbidity: expected a number in [2, 10], got \"clear\"");
+  EXPECT_EQ(errorOf(R"({"sky":{"turbidty":3}})"), "test.json: sky.turbidty: unknown key");
+  EXPECT_EQ(errorOf(R"({"sky":3})"), "test.json: sky: expected an object, got 3");
+  Scene bad = demoScene();
+  bad.sky.turbidity = NAN;
+  try {
+    validateScene(bad);
+    ADD_FAILURE() << "NaN accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sky.turbidity"), std::string::npos) << e.what();
+  }
+  bad.sky.turbidity = 10.5f;
+  EXPECT_THROW(validateScene(bad), Error);
+}

@@ -115,11 +115,23 @@ struct WeatherParams {
   float blend = 0.f;
 };
 
-enum class BackgroundKind { Sky, None, Color, Image };
+/// What the preview and the beauty layer show behind the clouds (never the plate itself):
+/// "sky" the analytic daylight sky with the sun's disc (docs/SKY.md), "gradient" the flat
+/// zenith-to-horizon gradient of earlier versions, "none" transparent, a colour or an image.
+enum class BackgroundKind { Sky, Gradient, None, Color, Image };
 struct Background {
   BackgroundKind kind = BackgroundKind::Sky;
   Float3 color = {0.f, 0.f, 0.f};
   std::string image;
+};
+
+/// The atmosphere of the analytic sky (the `sky` object of a scene file, a libclouds
+/// extension): the backdrop of background "sky", and the terrain's sky fill and fog colour
+/// for every background but "gradient".
+struct SkyParams {
+  /// Preetham et al.'s turbidity, in [2, 10]: 2 a very clear sky (the demo's deep blue), 3
+  /// clear, 6 light haze, 10 hazy.
+  float turbidity = 2.f;
 };
 
 struct Scene {
@@ -131,6 +143,7 @@ struct Scene {
   WeatherParams weather;
   CloudParams clouds;
   Background background;
+  SkyParams sky;
   std::optional<TerrainParams> terrain;  ///< none: no terrain, no ray-tracing device
   std::filesystem::path baseDir;  ///< folder relative texture paths are resolved against
 };

@@ -1,6 +1,9 @@
 // Plate outputs: the layered EXR and the preview composited over a background (SHADER.md 7).
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "clouds/error.h"
@@ -22,24 +25,35 @@ Image8 compositePreview(const Scene& scene, const Plate& plate) {
   const int w = plate.width, h = plate.height;
   const bool transparent = scene.background.kind == BackgroundKind::None;
   Image8 out(w, h, transparent ? 4 : 3);
-  ImageF bgImage;
-  if (scene.background.kind == BackgroundKind::Image) {
-    bgImage = readImageF(resolveScenePath(scene.baseDir, scene.background.image));
-  }
-  const CameraFrame cam = makeCameraFrame(scene.camera, w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (!plate.beauty.empty()) {  // the terrain's composite, already over its background
+  if (!plate.beauty.empty()) {  // the terrain's composite, already over its background
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
         const float* b = &plate.beauty[(size_t(y) * w + x) * 4];
         for (int k = 0; k < 3; ++k) out.at(x, h - 1 - y, k) = toByte(b[k]);
         if (transparent) out.at(x, h - 1 - y, 3) = toByte(b[3]);
-        continue;
       }
+    return out;
+  }
+  ImageF bgImage;
+  if (scene.background.kind == BackgroundKind::Image) {
+    try {
+      bgImage = readImageF(resolveScenePath(scene.baseDir, scene.background.image));
+    } catch (const Error& e) {
+      throw Error(std::string("background: ") + e.what());
+    }
+  }
+  const bool sky = scene.background.kind == BackgroundKind::Sky || scene.background.kind == BackgroundKind::Gradient;
+  const std::optional<SkyBackdrop> backdrop = sky ? std::optional<SkyBackdrop>(scene) : std::nullopt;
+  const CameraFrame cam = makeCameraFrame(scene.camera, w, h);
+  // rows in parallel: the analytic sky costs a few transcendental functions per pixel
+  tbb::parallel_for(0, h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
       const float* px = &plate.rgba[(size_t(y) * w + x) * 4];
       float bg[3] = {0, 0, 0};
       switch (scene.background.kind) {
-        case BackgroundKind::Sky: {
-          auto c = skyColor(kernel::cameraDirection(cam, (x + 0.5) / w, 1.0 - (y + 0.5) / h));
+        case BackgroundKind::Sky:
+        case BackgroundKind::Gradient: {
+          auto c = backdrop->color(kernel::cameraDirection(cam, (x + 0.5) / w, 1.0 - (y + 0.5) / h));
           bg[0] = c.x, bg[1] = c.y, bg[2] = c.z;
           break;
         }
@@ -59,7 +73,7 @@ Image8 compositePreview(const Scene& scene, const Plate& plate) {
       for (int k = 0; k < 3; ++k) out.at(x, row, k) = toByte(bg[k] * (1.f - px[3]) + px[k]);
       if (transparent) out.at(x, row, 3) = toByte(px[3]);
     }
-  }
+  });
   return out;
 }
 

@@ -170,13 +170,13 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
   GroundLight light{};
   const kernel::ShaderUniforms& u = u_;
   light.sunDirection[0] = u.sunDir.x, light.sunDirection[1] = u.sunDir.y, light.sunDirection[2] = u.sunDir.z;
-  // Sky fill: a pale blue, scaled with the scene's ambient factor (the demo's 0.3 gives
-  // about 0.4: ground under a thick cloud, which passes no direct sun, stays visibly green)
-  const float skyFill[3] = {0.30f, 0.38f, 0.45f};
+  // Sky fill: the sky's light on a horizontal surface, scaled with the scene's ambient
+  // factor (relative to the demo's 0.3)
+  const SkyBackdrop sky(scene);
   const float ambientScale = u.ambientLightFactor / 0.3f;
   for (int c = 0; c < 3; ++c) {
     light.sunColor[c] = (&u.sunColor.x)[c] * u.sunLightFactor;
-    light.ambientColor[c] = skyFill[c] * ambientScale;
+    light.ambientColor[c] = sky.fill()[size_t(c)] * ambientScale;
   }
   const bool transparent = scene.background.kind == BackgroundKind::None;
   // Whole rows per query call: the terrain splits them into packets itself. Only the rays
@@ -197,8 +197,9 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
       int live = 0;
       for (int k = 0; k < w; ++k) {
         kernel::Vec3<float> d = kernel::cameraDirection(cam, (k + 0.5) / w, 1.0 - (y + 0.5) / h);
-        kernel::Vec3<float> sky = skyColor(d);
-        bgR[k] = sky.x, bgG[k] = sky.y, bgB[k] = sky.z;
+        // behind a hit: the haze it fades into; where nothing is hit, the sky with the sun
+        const kernel::Vec3<float> c = sky.haze(d);
+        bgR[k] = c.x, bgG[k] = c.y, bgB[k] = c.z;
         dist[k] = 0.f;
         if (!terrain_ || cull_.surelyMisses(d.x, d.y, d.z)) continue;
         ox[live] = u.cameraPos.x, oy[live] = u.cameraPos.y, oz[live] = u.cameraPos.z;
@@ -233,10 +234,14 @@ void TerrainPass::compose(const Scene& scene, Plate& plate) const {
         // hold the plate out where the terrain is nearer than the first cloud sample
         if (hit && dist[k] < plate.cloudDistance[i]) cloud[0] = cloud[1] = cloud[2] = cloud[3] = 0.f;
         float bg[3] = {bgR[k], bgG[k], bgB[k]};
-        if (!hit && scene.background.kind == BackgroundKind::Color)
+        if (!hit && scene.background.kind == BackgroundKind::Color) {
           for (int c = 0; c < 3; ++c) bg[c] = scene.background.color[c];
-        else if (!hit && transparent)
+        } else if (!hit && transparent) {
           bg[0] = bg[1] = bg[2] = 0.f;
+        } else if (!hit && sky.analytic()) {  // the sky itself: with the sun's disc
+          const kernel::Vec3<float> c = sky.color(kernel::cameraDirection(cam, (k + 0.5) / w, 1.0 - (y + 0.5) / h));
+          bg[0] = c.x, bg[1] = c.y, bg[2] = c.z;
+        }
         float* out = &plate.beauty[i * 4];
         for (int c = 0; c < 3; ++c) out[c] = bg[c] * (1.f - cloud[3]) + cloud[c];
         out[3] = (transparent && !hit) ? cloud[3] : 1.f;

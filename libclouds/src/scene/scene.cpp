@@ -22,6 +22,14 @@ using nlohmann::json;
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
+// The turbidities Preetham et al. fitted their model over (render/preetham.h).
+constexpr float kMinTurbidity = 2.f, kMaxTurbidity = 10.f;
+
+/// An image path, as opposed to a background keyword: it names a file, so it has an
+/// extension or a folder in it.
+bool looksLikePath(const std::string& v) {
+  return v.find_first_of("./") != std::string::npos;
+}
 
 std::string fmtNum(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -279,6 +287,10 @@ void validateScene(const Scene& sIn) {
   chk("sun.azimuth_deg", std::isfinite(s.sun.azimuth_deg), "a finite number", s.sun.azimuth_deg);
   chk("time_s", std::isfinite(s.time_s), "a finite number", s.time_s);
   chk("weather.blend", s.weather.blend >= 0 && s.weather.blend <= 1, "a number in [0, 1]", s.weather.blend);
+  chk("sky.turbidity", s.sky.turbidity >= kMinTurbidity && s.sky.turbidity <= kMaxTurbidity,
+      "a number in [" + fmtNum(kMinTurbidity) + ", " + fmtNum(kMaxTurbidity) + "]", s.sky.turbidity);
+  if (s.background.kind == BackgroundKind::Image && s.background.image.empty())
+    throw Error("background: expected an image path, got an empty one");
   Checker c("clouds");
   visitCloudParams(s.clouds, c);
   if (s.terrain) validateTerrainParams(*s.terrain, "terrain");
@@ -339,17 +351,25 @@ Scene parseScene(const std::string& text, const std::string& origin, const std::
     }
     if (auto* t = r.find("terrain"); t && !t->is_null()) s.terrain = parseTerrainParams(*t, "terrain");
     if (auto* b = r.find("background")) {
-      if (b->is_string() && b->get<std::string>() == "sky") s.background.kind = BackgroundKind::Sky;
-      else if (b->is_string() && b->get<std::string>() == "none") s.background.kind = BackgroundKind::None;
-      else if (b->is_string() && !b->get<std::string>().empty()) {
+      const char* what = "\"sky\", \"gradient\", \"none\", an [r, g, b] colour or an image path";
+      const std::string v = b->is_string() ? b->get<std::string>() : "";
+      if (v == "sky") s.background.kind = BackgroundKind::Sky;
+      else if (v == "gradient") s.background.kind = BackgroundKind::Gradient;
+      else if (v == "none") s.background.kind = BackgroundKind::None;
+      else if (looksLikePath(v)) {
         s.background.kind = BackgroundKind::Image;
-        s.background.image = b->get<std::string>();
+        s.background.image = v;
       } else if (b->is_array()) {
         r.array("background", s.background.color, 0, 1000);
         s.background.kind = BackgroundKind::Color;
       } else {
-        r.fail("background", "\"sky\", \"none\", an [r, g, b] colour or an image path", *b);
+        // a bare word is a misspelt keyword, not a file: say so now, not at the preview
+        r.fail("background", std::string(what) + " (a path names a file: it has a '.' or a '/')", *b);
       }
+    }
+    if (auto sky = r.object("sky")) {
+      sky->num("turbidity", s.sky.turbidity, kMinTurbidity, kMaxTurbidity);
+      sky->rejectUnknown();
     }
     r.rejectUnknown();
     if (s.clouds.low_freq_min > s.clouds.low_freq_max)
@@ -391,8 +411,10 @@ std::string sceneToJson(const Scene& sIn) {
   visitCloudParams(s.clouds, w);
   j["clouds"] = c;
   j["terrain"] = s.terrain ? terrainToJson(*s.terrain) : json(nullptr);
+  j["sky"] = {{"turbidity", s.sky.turbidity}};
   switch (s.background.kind) {
     case BackgroundKind::Sky: j["background"] = "sky"; break;
+    case BackgroundKind::Gradient: j["background"] = "gradient"; break;
     case BackgroundKind::None: j["background"] = "none"; break;
     case BackgroundKind::Color: j["background"] = s.background.color; break;
     case BackgroundKind::Image: j["background"] = s.background.image; break;
