@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "clouds/noise.h"
+#include "common/texture_stats.h"
 #include "noise/gradient_noise2d.h"
 #include "noise/hash.h"
 
@@ -234,7 +235,7 @@ TEST(AltoBake, StreaksWithGaps) {
   ASSERT_EQ(a.width, 512);
   ASSERT_EQ(a.height, 256);
   ASSERT_EQ(a.channels, 1);
-  int zeros = 0;
+  int dark = 0;
   float hi = 0;
   double dx = 0, dy = 0;
   for (int y = 0; y < 256; ++y)
@@ -242,15 +243,20 @@ TEST(AltoBake, StreaksWithGaps) {
       const float v = a.at(x, y);
       ASSERT_GE(v, 0.f);
       ASSERT_LE(v, 1.f);
-      zeros += v == 0.f;
+      dark += v < 0.05f;
       hi = std::max(hi, v);
       dx += std::fabs(a.at((x + 1) % 512, y) - v);
       dy += std::fabs(a.at(x, (y + 1) % 256) - v);
     }
-  const double zeroFraction = zeros / (512.0 * 256.0);
-  EXPECT_GT(zeroFraction, 0.3);  // gaps between the streaks
-  EXPECT_LT(zeroFraction, 0.9);
-  EXPECT_GT(hi, 0.6f);           // bright strand cores
+  // dim gaps between the streaks (a faint veil, as in the original's painted texture, whose
+  // texels are under 0.05 on 44 % of it)
+  const double darkFraction = dark / (512.0 * 256.0);
+  EXPECT_GT(darkFraction, 0.25);
+  EXPECT_LT(darkFraction, 0.7);
+  const test::TextureStats st = test::textureStats(a);
+  EXPECT_LT(st.gaps, 0.04);
+  EXPECT_GT(st.cores, 0.45);
+  EXPECT_GT(hi, 0.6f);  // bright strand cores
   // Stretched along u: a texel differs from its neighbour along v much more than along u.
   EXPECT_GT(dy, 3.0 * dx);
   expectSeamless(a, "alto");

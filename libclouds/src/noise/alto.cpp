@@ -1,14 +1,18 @@
 // The high-altitude (cirrus) texture of SHADER.md §2.3 and §6: wispy, stretched streaks.
 //
-// The original used a hand-painted texture; this one is procedural and tileable:
+// The original used a hand-painted texture (wispyClouds.jpg); this one is procedural and
+// tileable:
 //   envelope anisotropic FBM (4:1 along u, in texels), thresholded: where streaks are,
-//            with soft edges and wide gaps between them;
+//            with soft edges;
 //   fibres   ridged anisotropic FBM (16:1), the thin strands inside a streak;
 //   warp     a low-frequency isotropic FBM bends both (offsets v, a little u);
-//   shaping  envelope * fibres through a power curve: most texels 0, strand cores bright.
+//   shaping  envelope * (a floor + fibres), plus a faint veil of fibres wherever the
+//            envelope's noise is high, so that the gaps between streaks are dim, not empty.
 // Every noise spans whole periods of the texture, and the warp is itself periodic, so the
-// texture tiles. The shader reads 2*Alto and then remaps by the coverage (§6), so a soft,
-// mostly dark texture with sparse bright cores is what gives thin cirrus.
+// texture tiles. The shader reads 2*Alto and then remaps by the coverage (§6). The shaping's
+// constants bring the texture's statistics to those of the original's painted texture
+// (mean, spread and the contrast between streak cores and gaps; tests/noise/alto_stats_test.cpp
+// measures both, docs/LOOK.md has the numbers).
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -29,8 +33,9 @@ constexpr int kEnvelopePeriodU = 3, kEnvelopePeriodV = 6, kEnvelopeOctaves = 4;
 constexpr int kFibrePeriodU = 3, kFibrePeriodV = 24, kFibreOctaves = 4;
 constexpr int kWarpPeriodU = 4, kWarpPeriodV = 2, kWarpOctaves = 3;
 constexpr float kWarpV = 0.07f, kWarpU = 0.04f;
-constexpr float kEnvelopeThreshold = 0.48f, kEnvelopeContrast = 3.5f;
-constexpr float kGamma = 1.2f;
+constexpr float kEnvelopeThreshold = 0.46f, kEnvelopeContrast = 2.5f;
+constexpr float kStreakFloor = 0.45f;  // a streak's brightness between its fibres
+constexpr float kVeil = 0.08f;         // the veil's strength where the envelope noise is 1
 }  // namespace
 
 ImageF bakeAlto(int width, int height, uint32_t seed) {
@@ -59,7 +64,8 @@ ImageF bakeAlto(int width, int height, uint32_t seed) {
       // What they are made of: ridged fibres along u (1 - |n| peaks on the zero lines of n).
       const float r = 1.f - std::fabs(fibres(wu, wv) * fibreNorm);
       const float fibre = r * r;
-      out.at(x, y) = std::pow(noise::saturate(env * (0.3f + 0.7f * fibre)), kGamma);
+      const float streak = noise::saturate(env * (kStreakFloor + (1.f - kStreakFloor) * fibre));
+      out.at(x, y) = noise::saturate(streak + kVeil * e * e * fibre);
     }
   });
   return out;
