@@ -25,6 +25,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -
   -DCLOUDS_BUILD_TESTS=OFF -DCLOUDS_BUILD_BENCH=OFF -DCLOUDS_BUILD_APPS=OFF -DCLOUDS_BUILD_GPU_PORT=OFF \
   ${CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j"${JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}"
+echo "fuzz: built in ${SECONDS} s"
 
 # ---- per target: the longest input (a few times its largest seed) and its dictionary
 max_len() {
@@ -104,4 +105,4 @@ if [ ${#failed[@]} -gt 0 ]; then
     "and add it to tests/fuzz/regressions/<target>/ with its fix (docs/FUZZING.md)" >&2
   exit 1
 fi
-echo "fuzz: ${#targets[@]} targets, ${seconds} s each: no crash, leak, timeout or sanitizer report"
+echo "fuzz: ${#targets[@]} targets, ${seconds} s each: no crash, leak, timeout or sanitizer report (${SECONDS} s in all)"
