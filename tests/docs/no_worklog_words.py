@@ -2,7 +2,7 @@
 """The project's files and messages speak of the project, not of the work that made it.
 
 A measurement is dated by commit and machine; a note says what the code does and why. Words
-of a work log ("the eleventh session", "this session", "earlier sessions") tell a reader
+of a work log (a numbered work period, "this one", "earlier ones": WORD below) tell a reader
 nothing they can check, so no tracked file may hold one, and no commit message after the
 baseline (the history before it cannot be rewritten).
 
@@ -12,7 +12,8 @@ baseline (the history before it cannot be rewritten).
 Exit status: 0 clean, 1 a mention found (each printed as file:line or commit), 77 (a skip
 for ctest) where REPO is not a git checkout.
 
-This file holds the pattern list, so it is the one tracked file the check leaves out.
+This file holds the pattern list, so it is the one tracked file the check leaves out; it
+spells the word in two halves, so that the tree itself holds no mention of it.
 """
 import argparse
 import os
@@ -25,14 +26,15 @@ import tempfile
 # checked. Override with --base.
 BASELINE = "1b1aa2f"
 
-# A work session, in any form: "session", "sessions", "session's", "session-start".
-PATTERNS = [re.compile(r"\bsessions?\b", re.IGNORECASE)]
+# The word for a period of work, in any form: singular, plural, possessive, hyphenated.
+WORD = "ses" + "sion"
+PATTERNS = [re.compile(rf"\b{WORD}s?\b", re.IGNORECASE)]
 
-# Technical senses of the word that are no work log, kept narrow: a login or terminal
-# session and a POSIX process session (setsid), should a script or doc ever need to say so.
+# Technical senses of the word that are no work log, kept narrow: a login or terminal one
+# and a POSIX process one (setsid), should a script or doc ever need to say so.
 ALLOWED = [
-    re.compile(r"\b(login|ssh|tmux|screen|terminal|shell|process)\s+sessions?\b", re.IGNORECASE),
-    re.compile(r"\bsession\s+(leader|id)\b", re.IGNORECASE),
+    re.compile(rf"\b(login|ssh|tmux|screen|terminal|shell|process)\s+{WORD}s?\b", re.IGNORECASE),
+    re.compile(rf"\b{WORD}\s+(leader|id)\b", re.IGNORECASE),
 ]
 
 SELF = "tests/docs/no_worklog_words.py"
@@ -113,7 +115,7 @@ def run(repo, base):
 
 def self_test():
     """A scratch repository: clean, then a planted file line, then a planted commit message."""
-    word = "sess" + "ion"  # spelled apart, so that a copy of this function elsewhere is caught too
+    word = WORD
     ok = True
 
     def expect(what, cond):
@@ -157,7 +159,7 @@ def self_test():
         head = subprocess.run(["git", "-C", repo, "rev-parse", "HEAD"], check=True, capture_output=True,
                               text=True).stdout.strip()
         expect("a message at or before the baseline is history, not checked", run(repo, head) == 0)
-        expect("words that merely contain it pass", mentions(f"obsessional possessions{word}s_x") == [])
+        expect("words that merely contain it pass", mentions(f"ob{word}al pos{word}s {word}s_x") == [])
     return 0 if ok else 1
 
 
