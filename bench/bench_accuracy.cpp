@@ -1,7 +1,8 @@
 // Time-vs-error benchmark of the cloud plate (issue 6, sections 1-2): what each shortcut of
 // the original (low resolution + upscale, jitter with N accumulated frames, the light cone
 // variants, the march's big steps and early termination, the step count itself) costs in error
-// and saves in time, in both integration modes, on six scenes built from defaultScene(). See
+// and saves in time, in both integration modes, on six scenes built from a fixed view
+// (test::testView(), not the built-in default, so that the logged figures stay comparable). See
 // bench/ACCURACY.md.
 //
 // A plain main() (no Google Benchmark registrations): every point is rendered `--runs` times
@@ -50,6 +51,7 @@
 #include "clouds/renderer.h"
 #include "clouds/scene.h"
 #include "clouds/textures.h"
+#include "render/seed_scene.h"
 
 namespace {
 
@@ -64,7 +66,7 @@ struct NamedScene {
 std::vector<NamedScene> makeScenes(int w, int h) {
   std::vector<NamedScene> out;
   auto base = [&] {
-    Scene s = defaultScene();
+    Scene s = test::testView();
     s.width = w;
     s.height = h;
     return s;

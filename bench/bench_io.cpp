@@ -36,7 +36,7 @@ constexpr ExrCompression kCompressions[] = {ExrCompression::None, ExrCompression
 
 clouds::Scene sceneNamed(const std::string& name) {
   if (name == "terrain") return clouds::loadScene(fs::path(CLOUDS_SOURCE_DIR) / "scenes" / "terrain.json");
-  clouds::Scene s = clouds::defaultScene();
+  clouds::Scene s = clouds::test::testView();
   if (name == "seed") {  // the original's textures, at 1080p
     s = clouds::test::withSeedAssetTextures(s);
     s.clouds.downsample = 1;

@@ -12,13 +12,14 @@
 
 #include "clouds/query.h"
 #include "clouds/renderer.h"
+#include "render/seed_scene.h"
 
 using namespace clouds;
 
 namespace {
 
 struct Fixture {
-  Scene scene = defaultScene();
+  Scene scene = test::testView();
   std::shared_ptr<const TextureSet> textures = loadTextures(scene);
   CloudQuery query{scene, textures};
   std::vector<float> x, y, z, x1, y1, z1, out, out2, rgba;

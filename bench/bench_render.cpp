@@ -28,6 +28,7 @@
 #include "clouds/renderer.h"
 #include "clouds/scene.h"
 #include "clouds/textures.h"
+#include "render/seed_scene.h"
 
 namespace {
 
@@ -118,7 +119,7 @@ double processPeakMiB() {
 
 // ---- the scene and its textures, loaded once ---------------------------------------------------
 struct Fixture {
-  clouds::Scene scene = clouds::defaultScene();
+  clouds::Scene scene = clouds::test::testView();
   std::shared_ptr<const clouds::TextureSet> textures;
   double textureSeconds = 0;
   double peakAfterBakeMiB = 0;

@@ -23,6 +23,7 @@
 #include <immintrin.h>
 
 #include "clouds/renderer.h"
+#include "render/seed_scene.h"
 
 namespace {
 
@@ -87,7 +88,7 @@ int main(int argc, char** argv) {
   }
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   const clouds::Isa isa = clouds::parseIsa(argc > 3 ? argv[3] : "auto");
-  clouds::Scene scene = clouds::defaultScene();  // 1920x1080, downsample 2, 128 steps
+  clouds::Scene scene = clouds::test::testView();  // 1920x1080, downsample 2, 128 steps, 1 frame
   const std::string mode = argc > 4 ? argv[4] : "";  // terrain, calibrate, reuse or none
   if (mode == "terrain") {
     scene.terrain = clouds::TerrainParams{};
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
     // any difference.
     int differences = 0;
     for (int view = 0; view < 3; ++view) {
-      clouds::Scene s = clouds::defaultScene();
+      clouds::Scene s = clouds::test::testView();
       const char* name = "default";
       if (view == 1) {
         s.terrain = clouds::TerrainParams{};

@@ -227,7 +227,7 @@ bool hasLayer(const fs::path& p, const std::string& layer) {
 }  // namespace
 
 TEST_F(CloudrenderCli, AovsAndCompressionChooseTheLayersAndTheMethod) {
-  const std::string tiny = "--width 32 --height 18 --steps 8 -q ";
+  const std::string tiny = "--width 32 --height 18 --steps 8 --frames 1 -q ";
   ProcessResult r = run(tiny + "--aovs rgba,samples --compression piz -o " + (dir / "p.exr").string());
   ASSERT_EQ(exitStatus(r), 0) << r.output;
   EXPECT_EQ(exrCompressionByte(dir / "p.exr"), 4);  // PIZ_COMPRESSION

@@ -92,6 +92,17 @@ TEST(Scene, RoundTripsThroughJson) {
   EXPECT_EQ(sceneToJson(r), sceneToJson(s));
 }
 
+// The preset is the built-in default's view as the shader renders it, one frame: what a GPU
+// port's frame of that view is compared with. It must follow any change of defaultScene().
+TEST(Scene, SingleFramePresetIsTheDefaultViewInOneFrame) {
+  Scene want = defaultScene();
+  ASSERT_GT(want.clouds.frames, 1);
+  want.clouds.frames = 1;
+  Scene preset = loadScene(std::string(CLOUDS_SOURCE_DIR) + "/scenes/presets/single-frame.json");
+  preset.baseDir.clear();
+  EXPECT_EQ(sceneToJson(preset), sceneToJson(want));
+}
+
 TEST(Scene, MissingFileIsAClearError) {
   try {
     loadScene("/nonexistent/scene.json");

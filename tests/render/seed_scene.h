@@ -4,17 +4,27 @@
 
 namespace clouds::test {
 
-/// defaultScene() (its baked textures, downsample 2) at a small size and step count: the
-/// quick plate of the render tests.
+/// The view the render tests are tuned on and the benchmarks measure, fixed so that a change
+/// of the built-in default's look leaves their thresholds and their logged figures as they are: the demo pitched up 18 degrees at the scattered cumulus of
+/// weather seed 23, one frame as the shader renders it.
+inline Scene testView() {
+  Scene s = demoScene();
+  s.camera.rotation_deg = {-18.f, 77.9f, 0.f};
+  s.weather.seed = 23;
+  return s;
+}
+
+/// testView() (its baked textures, downsample 2) at a small size and step count: the quick
+/// plate of the render tests.
 inline Scene smallDefaultScene(int width, int height, int steps) {
-  Scene s = defaultScene();
+  Scene s = testView();
   s.width = width;
   s.height = height;
   s.clouds.steps = steps;
   return s;
 }
 
-/// defaultScene() with every texture the original shipped (the shape stays the baked one:
+/// testView() with every texture the original shipped (the shape stays the baked one:
 /// the original's is not in the seed assets), at a small size with downsample 1.
 /// `s` reading every texture the original shipped but the shape (CLOUDS_SEED_ASSETS).
 inline Scene withSeedAssetTextures(Scene s) {
@@ -28,7 +38,7 @@ inline Scene withSeedAssetTextures(Scene s) {
 }
 
 inline Scene seedAssetScene(int width, int height, int steps) {
-  Scene s = withSeedAssetTextures(defaultScene());
+  Scene s = withSeedAssetTextures(testView());
   s.width = width;
   s.height = height;
   s.clouds.steps = steps;

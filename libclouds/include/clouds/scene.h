@@ -152,7 +152,8 @@ struct Scene {
 /// The scene every key defaults to: the original demo's start view (SCENE.md).
 Scene demoScene();
 /// The built-in default plate of `cloudrender` with no scene file: the demo settings with
-/// the camera tilted up at scattered cumulus (a pleasant daytime view, weather seed 23).
+/// the camera tilted up 30 degrees at a sky of cumulus (weather seed 41, weather_scale 0.18),
+/// 8 jittered frames averaged (the demo's converged look; docs/SCENE.md).
 Scene defaultScene();
 /// The most a scene's JSON text may hold: a scene is a few KiB nested 4 deep (terrain.procedural
 /// and its values). Longer or deeper text is refused, naming the source, before it is parsed:
