@@ -53,6 +53,11 @@ add_test(NAME consumer.find_package
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 300)
 endif()
 
+# The Python module (python/): pytest against the C++ library, and its wheel used from outside.
+if(CLOUDS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The faults a render farm has, on cloudrender's output (killed, concurrent, unwritable, full
 # disk; tests/farm/fault_test.cpp). Then tools/cloudfarm (docs/FARM.md): its plan, scripts and
 # resubmission with stand-ins for Slurm's commands, and the same on a real one-node Slurm that

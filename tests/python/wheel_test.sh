@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Build the wheel as `pip install .` does (scikit-build-core, pyproject.toml), install it into
+# a scratch folder, and run an outside program against it there.
+#   wheel_test.sh PYTHON SOURCE_DIR WORK_DIR
+set -euo pipefail
+python="$1"; src="$2"; work="$3"
+rm -rf "$work/dist" "$work/site"
+mkdir -p "$work"
+# No build isolation: the build's own nanobind and scikit-build-core (tools/setup.sh installs
+# them), so that the test needs no network. ccache, where there is one, makes the wheel's
+# libclouds the cached objects of the main build.
+launcher=()
+command -v ccache >/dev/null && launcher=(-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
+"$python" -m pip wheel --quiet --no-build-isolation --no-deps -w "$work/dist" \
+  -C build-dir="$work/build" "${launcher[@]}" "$src"
+"$python" -m pip install --quiet --no-deps --target "$work/site" "$work/dist"/libclouds-*.whl
+# from a folder of its own, so that nothing of the source or build tree is importable
+mkdir -p "$work/run"
+cd "$work/run"
+PYTHONPATH="$work/site" "$python" "$src/tests/python/consumer/render_and_query.py" "$work/site"
