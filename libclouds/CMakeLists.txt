@@ -50,6 +50,11 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/libcloudsConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libcloudsConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/libcloudsConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libclouds)
+# pkg-config's libclouds.pc, for a build system without CMake (relocatable: its prefix is
+# the path from the .pc file's folder back to the install prefix)
+file(RELATIVE_PATH CLOUDS_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/libclouds.pc.in ${CMAKE_CURRENT_BINARY_DIR}/libclouds.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libclouds.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # One translation unit per instruction set of the tile kernel (render/isa.cpp picks one
 # at run time). -ffp-contract=off above keeps FMA out, so every build rounds alike.

@@ -31,9 +31,10 @@ foreach(_file ${_package_files})
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_file} ${CLOUDS_PYTHON_PACKAGE_DIR}/${_name})
 endforeach()
 
-# The wheel (component "python", the only one pyproject.toml installs): the extension and
-# libclouds.so with its image plugin, side by side in the package, found through $ORIGIN.
+# The wheel (component "python": the only one pyproject.toml installs, and no part of a plain
+# `cmake --install`): the extension and libclouds.so with its image plugin side by side in the
+# package, found through $ORIGIN.
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
-install(TARGETS _core LIBRARY DESTINATION libclouds COMPONENT python)
-install(TARGETS clouds clouds_oiio LIBRARY DESTINATION libclouds COMPONENT python NAMELINK_SKIP)
-install(FILES ${_package_files} DESTINATION libclouds COMPONENT python)
+install(TARGETS _core LIBRARY DESTINATION libclouds COMPONENT python EXCLUDE_FROM_ALL)
+install(TARGETS clouds clouds_oiio LIBRARY DESTINATION libclouds COMPONENT python NAMELINK_SKIP EXCLUDE_FROM_ALL)
+install(FILES ${_package_files} DESTINATION libclouds COMPONENT python EXCLUDE_FROM_ALL)

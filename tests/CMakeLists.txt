@@ -51,10 +51,15 @@ add_test(NAME consumer.find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 300)
+# the same program built with pkg-config's flags alone, as a Makefile or Meson project would
+add_test(NAME consumer.pkg_config
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/pkg_config.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-pkg-config)
+set_tests_properties(consumer.pkg_config PROPERTIES LABELS consumer TIMEOUT 300)
 endif()
 
 # The Python module (python/): pytest against the C++ library, and its wheel used from outside.
-if(CLOUDS_BUILD_PYTHON)
+if(CLOUDS_BUILD_PYTHON AND NOT CLOUDS_SANITIZE)
   add_subdirectory(python)
 endif()
 

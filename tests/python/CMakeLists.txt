@@ -19,6 +19,6 @@ set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
 # (its build folder under the build tree is kept between runs, so a second run only relinks)
 add_test(NAME python.wheel
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wheel_test.sh ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/wheel-work)
+          ${CMAKE_CURRENT_BINARY_DIR}/wheel-work ${CMAKE_CXX_COMPILER})
 set_tests_properties(python.wheel PROPERTIES LABELS python TIMEOUT 900
   ENVIRONMENT CLOUDS_CACHE_DIR=${PROJECT_BINARY_DIR}/test-cache)
