@@ -13,6 +13,8 @@ from ._core import (CheckPlate, CheckThresholds, Error, Plate, Query, Scene, Tex
                     weather_random)
 from ._core import _compare
 
+Error.__module__ = "libclouds"  # raised as libclouds.Error, as the package exports it
+
 __all__ = ["CheckPlate", "CheckThresholds", "Error", "Plate", "Query", "Scene", "TextureSet", "bake_alto",
            "bake_blue_noise", "bake_curl", "bake_detail", "bake_shape", "bake_weather", "compare", "render",
            "weather_random"]
