@@ -279,6 +279,34 @@ TEST(SkyBackdrop, NoDiscOutOfViewOrOnTheGradient) {
   EXPECT_EQ(discLike, 0);
 }
 
+// The preview interpolates the analytic sky's haze over a grid of a few pixels (render/
+// output.cpp): against the sky evaluated at every pixel, no byte moves by more than one step,
+// and hardly any moves at all; over the horizon's bend and around the sun too.
+TEST(SkyBackdrop, PreviewSkyIsThePerPixelSkyWithinOneStep) {
+  for (float pitch : {-30.f, 0.f, 45.f}) {  // (45: the horizon across the middle)
+    Scene s = defaultScene();
+    s.width = 333, s.height = 187;  // not multiples of the grid's step
+    s.camera = lookingAtTheSun(s.sun, 40.f);
+    s.camera.rotation_deg[0] += pitch;
+    const Image8 img = compositePreview(s, emptyPlate(s.width, s.height));
+    const SkyBackdrop sky(s);
+    const CameraFrame cam = makeCameraFrame(s.camera, s.width, s.height);
+    int moved = 0, worst = 0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x) {
+        const auto c = sky.color(kernel::cameraDirection(cam, (x + 0.5) / s.width, 1.0 - (y + 0.5) / s.height));
+        const float want[3] = {c.x, c.y, c.z};
+        for (int k = 0; k < 3; ++k) {
+          const int d = std::abs(int(img.at(x, s.height - 1 - y, k)) - int(std::lround(255 * want[k])));
+          worst = std::max(worst, d);
+          moved += d != 0;
+        }
+      }
+    EXPECT_LE(worst, 1) << pitch;
+    EXPECT_LT(moved, s.width * s.height * 3 / 100) << pitch;  // under 1 % of the bytes
+  }
+}
+
 // ---- the plate it leaves alone, and the terrain it lights ----------------------------------
 
 TEST(SkyBackdrop, ThePlateDoesNotDependOnTheBackground) {

@@ -1,8 +1,11 @@
 // Our PNG encoder (io/png.h).
 #include "io/png.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
@@ -33,6 +36,39 @@ bool isKeyword(const std::string& k) {
   return true;
 }
 
+/// A zlib stream of `raw` (RFC 1950), deflated in pieces of a fixed size in parallel: each
+/// piece is raw deflate ended by a sync flush (a byte-aligned empty stored block), the last
+/// by the final block, so that the pieces concatenate into one valid stream; the checksum is
+/// the whole input's. Each piece starts with an empty dictionary, which costs a few bytes per
+/// MiB. The pieces' bounds depend on the size alone: the bytes are the same on any thread count.
+std::vector<uint8_t> deflateParallel(const std::vector<uint8_t>& raw, const std::filesystem::path& path) {
+  constexpr size_t kPiece = size_t(1) << 20;
+  const size_t pieces = std::max<size_t>(1, (raw.size() + kPiece - 1) / kPiece);
+  std::vector<std::vector<uint8_t>> packed(pieces);
+  std::vector<int> ok(pieces, 0);
+  tbb::parallel_for(size_t(0), pieces, [&](size_t p) {
+    const size_t begin = p * kPiece, size = std::min(kPiece, raw.size() - std::min(raw.size(), begin));
+    z_stream z{};
+    if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) return;
+    std::vector<uint8_t>& out = packed[p];
+    out.resize(deflateBound(&z, uLong(size)) + 16);
+    z.next_in = const_cast<Bytef*>(raw.data() + begin);
+    z.avail_in = uInt(size);
+    z.next_out = out.data();
+    z.avail_out = uInt(out.size());
+    const int flush = p + 1 == pieces ? Z_FINISH : Z_SYNC_FLUSH;
+    const int rc = deflate(&z, flush);
+    ok[p] = (flush == Z_FINISH ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0) ? 1 : 0;
+    out.resize(z.total_out);
+    deflateEnd(&z);
+  });
+  if (std::find(ok.begin(), ok.end(), 0) != ok.end()) fail("cannot write PNG", path, "zlib could not compress the image");
+  std::vector<uint8_t> stream = {0x78, 0x9c};  // deflate, 32 KiB window, default level
+  for (const auto& piece : packed) stream.insert(stream.end(), piece.begin(), piece.end());
+  put32(stream, uint32_t(adler32(adler32(0L, Z_NULL, 0), raw.data(), uInt(raw.size()))));
+  return stream;
+}
+
 /// The Paeth predictor of PNG filter type 4.
 uint8_t paeth(int a, int b, int c) {
   const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
@@ -59,37 +95,35 @@ std::vector<uint8_t> encodePng(const Image8& img, const Metadata& metadata, cons
     chunk(out, "iTXt", text);
   }
   // Rows top first, each behind the filter byte of least absolute sum (filters 0..4 of the
-  // spec, the previous row being the one above).
+  // spec, the previous row being the one above). Each row's choice reads the image alone, so
+  // rows are filtered in parallel (a 1080p preview's filtering is as long as its deflate).
   std::vector<uint8_t> raw((rowBytes + 1) * size_t(h));
-  std::vector<uint8_t> candidate[5];
-  for (auto& c : candidate) c.resize(rowBytes);
   const std::vector<uint8_t> zeros(rowBytes, 0);
-  for (int r = 0; r < h; ++r) {
-    const uint8_t* row = img.texels.data() + size_t(h - 1 - r) * rowBytes;
-    const uint8_t* above = r == 0 ? zeros.data() : img.texels.data() + size_t(h - r) * rowBytes;
-    int best = 0;
-    long bestSum = -1;
-    for (int f = 0; f < 5; ++f) {
-      long sum = 0;
-      for (size_t i = 0; i < rowBytes; ++i) {
-        const int a = i >= size_t(ch) ? row[i - ch] : 0, b = above[i], c = i >= size_t(ch) ? above[i - ch] : 0;
-        const int pred = f == 0 ? 0 : f == 1 ? a : f == 2 ? b : f == 3 ? (a + b) / 2 : paeth(a, b, c);
-        const uint8_t v = uint8_t(row[i] - pred);
-        candidate[f][i] = v;
-        sum += v < 128 ? v : 256 - v;  // the byte as a signed difference
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+    std::vector<uint8_t> candidate[5];
+    for (auto& c : candidate) c.resize(rowBytes);
+    for (int r = rows.begin(); r < rows.end(); ++r) {
+      const uint8_t* row = img.texels.data() + size_t(h - 1 - r) * rowBytes;
+      const uint8_t* above = r == 0 ? zeros.data() : img.texels.data() + size_t(h - r) * rowBytes;
+      int best = 0;
+      long bestSum = -1;
+      for (int f = 0; f < 5; ++f) {
+        long sum = 0;
+        for (size_t i = 0; i < rowBytes; ++i) {
+          const int a = i >= size_t(ch) ? row[i - ch] : 0, b = above[i], c = i >= size_t(ch) ? above[i - ch] : 0;
+          const int pred = f == 0 ? 0 : f == 1 ? a : f == 2 ? b : f == 3 ? (a + b) / 2 : paeth(a, b, c);
+          const uint8_t v = uint8_t(row[i] - pred);
+          candidate[f][i] = v;
+          sum += v < 128 ? v : 256 - v;  // the byte as a signed difference
+        }
+        if (bestSum < 0 || sum < bestSum) best = f, bestSum = sum;
       }
-      if (bestSum < 0 || sum < bestSum) best = f, bestSum = sum;
+      uint8_t* dst = raw.data() + size_t(r) * (rowBytes + 1);
+      dst[0] = uint8_t(best);
+      std::copy(candidate[best].begin(), candidate[best].end(), dst + 1);
     }
-    uint8_t* dst = raw.data() + size_t(r) * (rowBytes + 1);
-    dst[0] = uint8_t(best);
-    std::copy(candidate[best].begin(), candidate[best].end(), dst + 1);
-  }
-  uLongf packed = compressBound(uLong(raw.size()));
-  std::vector<uint8_t> idat(packed);
-  if (compress2(idat.data(), &packed, raw.data(), uLong(raw.size()), Z_DEFAULT_COMPRESSION) != Z_OK)
-    fail("cannot write PNG", path, "zlib could not compress the image");
-  idat.resize(packed);
-  chunk(out, "IDAT", idat);
+  });
+  chunk(out, "IDAT", deflateParallel(raw, path));
   chunk(out, "IEND", {});
   return out;
 }

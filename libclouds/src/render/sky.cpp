@@ -140,10 +140,13 @@ kernel::Vec3<float> SkyBackdrop::haze(const kernel::Vec3<float>& d) const {
   return {float(c[0]), float(c[1]), float(c[2])};
 }
 
-kernel::Vec3<float> SkyBackdrop::color(const kernel::Vec3<float>& d) const {
-  kernel::Vec3<float> c = haze(d);
+kernel::Vec3<float> SkyBackdrop::withDisc(kernel::Vec3<float> c, const kernel::Vec3<float>& d) const {
   if (!model_ || d.y < 0.f) return c;
   const double cosAngle = std::clamp(d.x * sun_[0] + d.y * sun_[1] + d.z * sun_[2], -1.0, 1.0);
+  // Nearly every pixel is well outside the disc's edge, where it adds nothing: the cosine
+  // says so without the acos (with a margin of 1 % of the radius, so no edge pixel is lost).
+  static const double kOutsideCos = std::cos(kSunRadiusDeg * (1.0 + kSunEdge) * 1.01 * (std::numbers::pi / 180.0));
+  if (cosAngle < kOutsideCos) return c;
   const double angle = std::acos(cosAngle) * (180.0 / std::numbers::pi);
   const double w = 1.0 - smoothstep(kSunRadiusDeg * (1.0 - kSunEdge), kSunRadiusDeg * (1.0 + kSunEdge), angle);
   if (w <= 0.0) return c;

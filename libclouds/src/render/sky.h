@@ -27,7 +27,10 @@ class SkyBackdrop {
   explicit SkyBackdrop(const Scene& scene);
 
   /// The sky in unit direction d, the sun's disc included.
-  kernel::Vec3<float> color(const kernel::Vec3<float>& d) const;
+  kernel::Vec3<float> color(const kernel::Vec3<float>& d) const { return withDisc(haze(d), d); }
+  /// `hazeColor` (the haze in direction d, or a close estimate of it) with the sun's disc
+  /// drawn over it where d meets the disc.
+  kernel::Vec3<float> withDisc(kernel::Vec3<float> hazeColor, const kernel::Vec3<float>& d) const;
   /// The same without the disc: the colour that distant terrain fades into.
   kernel::Vec3<float> haze(const kernel::Vec3<float>& d) const;
   /// The sky light on a horizontal surface (before the scene's ambient factor scales it).
