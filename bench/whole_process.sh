@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The whole process as a user runs it, against the render alone: cloudrender's own stages
 # (textures, render, EXR write, from its summary line) and the wall clock, on the built-in
-# default plate and a seed-asset scene, with a warm texture cache (the first, cold run is
-# shown apart). Each run is made twice, as users run it (the EXR written band by band while the
+# default plate, its one-frame preset and a seed-asset scene, with a warm texture cache (the
+# first, cold run is shown apart). Each run is made twice, as users run it (the EXR written band by band while the
 # plate renders) and with --write-after (written after the render: its render figure is the
 # render alone, the ratio's denominator, and its write the whole write). Then noisebake's shape
 # and detail bake with its writing.
@@ -35,7 +35,9 @@ row() {
   printf "%-28s %-5s %-8s %9.3f %9.3f %9.3f %9.3f %12.2fx\n" "$scene" "$cache" "$mode" "$tex" "$ren" "$wr" "$wall" \
     "$(echo "$wall / $alone" | bc -l)"
 }
-for scene in default tests/gpu/scenes/below.json; do
+# the built-in default (8 frames), its view in one frame (the shader's, scenes/presets/), and a
+# seed-asset scene (one frame)
+for scene in default scenes/presets/single-frame.json tests/gpu/scenes/below.json; do
   args=()
   [ "$scene" = default ] || args=("$scene" --width 1920 --height 1080)
   rm -rf "$CLOUDS_CACHE_DIR"

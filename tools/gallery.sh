@@ -3,6 +3,7 @@
 #   - six plates: the built-in default, the terrain (scenes/terrain.json) and the views of
 #     scenes/gallery/ (sunset, inside and above the layer, overcast), rendered at their 1080p
 #     and shown at 560x315;
+#   - docs/LOOK.md's before and after of the default plate, and its grain at 100 %;
 #   - the default plate's sample-count AOV (samples.Y: density evaluations per pixel, as the
 #     thesis' figure 39), false-coloured with its scale;
 #   - cloudcheck's heat maps of the GLSL port (cloudgpu on this machine's GL, llvmpipe where
@@ -49,8 +50,20 @@ plate default
 plate terrain scenes/terrain.json
 for scene in sunset inside above overcast; do plate "$scene" "scenes/gallery/$scene.json"; done
 
+# docs/LOOK.md: the built-in default before it became a sky of cumulus (the view the tests and
+# benchmarks keep, one frame) beside it, and the jitter grain at 100 %: one frame (the shader's,
+# scenes/presets/single-frame.json) against the default's 8
+echo '{"camera": {"rotation_deg": [-18, 77.9, 0]}, "weather": {"seed": 23}}' > "$work/before.json"
+plate look-before "$work/before.json"
+cp "$images/default.png" "$work/look-after.png" && publish "$work/look-after.png" look-after.png
+"$render" scenes/presets/single-frame.json -q -o "$work/one.exr" --preview "$work/one.png" >/dev/null
+crop=480x270+1290+370  # the sunlit top of the cloud on the right, where one frame speckles most
+oiiotool --nosoftwareattrib "$work/one.png" --cut "$crop" "$work/default.png" --cut "$crop" --mosaic:pad=12 2x1 \
+  -o "$work/look-grain.png"
+publish "$work/look-grain.png" look-grain.png
+
 # the sample-count AOV of the default plate (one frame: the counts themselves)
-"$render" -q --aovs rgba,samples -o "$work/samples.exr" >/dev/null
+"$render" -q --frames 1 --aovs rgba,samples -o "$work/samples.exr" >/dev/null
 # (OpenImageIO reads a UINT channel normalised by 2^32 - 1: scaled back to the counts)
 oiiotool "$work/samples.exr" --ch samples.Y --mulc 4294967295 -d float -o "$work/samples.tif"
 python3 tools/gallery_figures.py samples "$work/samples.tif" "$work/samples.png"
