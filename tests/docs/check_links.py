@@ -23,6 +23,9 @@ import sys
 import tempfile
 import urllib.parse
 
+sys.dont_write_bytecode = True  # (no __pycache__ beside the sources)
+from git_tree import tracked_files  # noqa: E402
+
 INLINE = re.compile(r"\]\(\s*<?([^()\s<>]+(?:\([^()\s]*\)[^()\s<>]*)*)>?(?:\s+(?:\"[^\"]*\"|'[^']*'))?\s*\)")
 REFDEF = re.compile(r"^ {0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s|$)")
 HTML = re.compile(r"<(?:img|a|source)\b[^>]*?\b(?:src|href|srcset)\s*=\s*[\"']([^\"']+)[\"']", re.IGNORECASE)
@@ -119,8 +122,7 @@ class Tree:
     def __init__(self, root):
         self.root = os.path.realpath(root)
         try:
-            out = subprocess.run(["git", "-C", self.root, "ls-files", "-z"], check=True, capture_output=True).stdout
-            self.files = {f for f in out.decode("utf-8", "replace").split("\0") if f}
+            self.files = set(tracked_files(self.root))
         except (subprocess.CalledProcessError, FileNotFoundError):
             self.files = None
         self.dirs = set()

@@ -22,6 +22,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.dont_write_bytecode = True  # (no __pycache__ beside the sources)
+from git_tree import git, tracked_files  # noqa: E402
+
 # Commits up to this one (the point where this check came in) are history; later ones are
 # checked. Override with --base.
 BASELINE = "1b1aa2f"
@@ -50,14 +53,6 @@ def mentions(text):
         if any(p.search(rest) for p in PATTERNS):
             found.append((n, line.strip()))
     return found
-
-
-def git(repo, *args):
-    return subprocess.run(["git", "-C", repo, *args], check=True, capture_output=True).stdout
-
-
-def tracked_files(repo):
-    return [f for f in git(repo, "ls-files", "-z").decode("utf-8", "replace").split("\0") if f]
 
 
 def check_files(repo):
