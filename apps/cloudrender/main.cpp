@@ -211,6 +211,16 @@ int main(int argc, char** argv) {
     if (timeS) scene.time_s = *timeS;
     if (seed) scene.clouds.seed = *seed;
     clouds::validateScene(scene);
+    // A dome's size that its layout cannot have: refused here, before the textures load, and
+    // named by the flag (the renderer refuses it too, but cannot say where the size came from).
+    const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
+    if (proj == clouds::Projection::LatLong && scene.width != 2 * scene.height)
+      throw clouds::Error("--projection latlong: a lat-long map is 2:1 (width = 2 x height), not " + size +
+                          " (--width, --height or the scene's image size; the height defaults to width / 2, so an "
+                          "odd width has none)");
+    if (proj == clouds::Projection::CubeMap && scene.height != 6 * scene.width)
+      throw clouds::Error("--projection cubemap: a cube map is N x 6N (height = 6 x width), not " + size +
+                          " (--width, --height or the scene's image size; the height defaults to 6 x width)");
     // The dump is of exactly the scene that would be rendered (the flags applied), and is
     // written first: it needs no textures, and a bad path fails before a long render.
     if (!dumpPath.empty()) {
