@@ -32,6 +32,7 @@ add_subdirectory(docs)  # links and wording of the documents (tests/docs/CMakeLi
 # The EXR tests read headers with OpenEXR itself, not only through libclouds' reader.
 target_link_libraries(clouds_tests_io PRIVATE OpenEXR::OpenEXR)
 target_link_libraries(clouds_tests_query PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(clouds_tests_render PRIVATE OpenEXR::OpenEXR)  # (cloudrender's sky domes: cli_test.cpp)
 # The VDB export read back with OpenVDB itself, and opened by its own tools (vdb_print).
 if(CLOUDS_HAVE_OPENVDB)
   clouds_test_area(vdb)

@@ -1,5 +1,10 @@
 // cloudrender on bad input: a clear message naming the file or key, a non-zero exit, and
-// no output file left behind; and its dump of a GPU port's constants (--dump-uniforms).
+// no output file left behind; its dump of a GPU port's constants (--dump-uniforms); and its
+// sky domes (--projection), read back with OpenEXR itself.
+#include <OpenEXR/ImfEnvmap.h>
+#include <OpenEXR/ImfEnvmapAttribute.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -298,6 +303,95 @@ TEST_F(CloudrenderCli, BadAovsOrCompressionIsAnErrorAndNoFile) {
   EXPECT_NE(r.output.find((dir / "p.exr").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("need a terrain"), std::string::npos) << r.output;
   EXPECT_TRUE(dirHasOnly({}));
+}
+
+// --- --projection ---
+
+namespace {
+
+/// What OpenEXR itself reads of a plate's header: its data and display windows' sizes and
+/// the envmap attribute (-1 where there is none).
+struct EnvmapHeader {
+  int width = 0, height = 0, displayWidth = 0, displayHeight = 0, envmap = -1;
+};
+EnvmapHeader envmapHeader(const fs::path& p) {
+  Imf::InputFile in(p.c_str());
+  const Imf::Header& h = in.header();
+  EnvmapHeader e;
+  e.width = h.dataWindow().max.x - h.dataWindow().min.x + 1;
+  e.height = h.dataWindow().max.y - h.dataWindow().min.y + 1;
+  e.displayWidth = h.displayWindow().max.x - h.displayWindow().min.x + 1;
+  e.displayHeight = h.displayWindow().max.y - h.displayWindow().min.y + 1;
+  if (const auto* a = h.findTypedAttribute<Imf::EnvmapAttribute>("envmap")) e.envmap = int(a->value());
+  return e;
+}
+
+}  // namespace
+
+// A sky dome's size follows from the one side given (lat-long 2:1, the cube's six faces
+// stacked N x 6N, as main.cpp derives them), and its EXR carries OpenEXR's envmap attribute
+// so that a DCC reads it as an environment without being told.
+TEST_F(CloudrenderCli, ProjectionsWriteEnvmapExrsOfTheirLayout) {
+  const std::string tiny = "--steps 8 --frames 1 -q --aovs none ";
+  struct Case {
+    std::string args;
+    int width, height, envmap;
+  };
+  const Case cases[] = {
+      {"--projection latlong --width 64", 64, 32, Imf::ENVMAP_LATLONG},
+      {"--projection latlong --height 20", 40, 20, Imf::ENVMAP_LATLONG},
+      {"--projection latlong --width 48 --height 24", 48, 24, Imf::ENVMAP_LATLONG},
+      {"--projection cubemap --width 8", 8, 48, Imf::ENVMAP_CUBE},
+      {"--projection cubemap --height 60", 10, 60, Imf::ENVMAP_CUBE},
+      {"--projection pinhole --width 32 --height 18", 32, 18, -1},  // the scene's camera: no envmap
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const fs::path out = dir / "dome.exr";
+    ProcessResult r = run(tiny + c.args + " -o " + out.string());
+    ASSERT_EQ(exitStatus(r), 0) << r.output;
+    EXPECT_NE(r.output.find(std::to_string(c.width) + "x" + std::to_string(c.height)), std::string::npos) << r.output;
+    const EnvmapHeader h = envmapHeader(out);
+    EXPECT_EQ(h.width, c.width);
+    EXPECT_EQ(h.height, c.height);
+    EXPECT_EQ(h.displayWidth, c.width);
+    EXPECT_EQ(h.displayHeight, c.height);
+    EXPECT_EQ(h.envmap, c.envmap);
+    // the pixels are there and hold the sky, not an empty map
+    int w = 0, hh = 0;
+    const clouds::ExrLayer main = clouds::readExrLayer(out, "", &w, &hh);
+    ASSERT_EQ(main.pixels.size(), size_t(c.width) * c.height * 4);
+    double sum = 0;
+    for (float v : main.pixels) sum += v;
+    EXPECT_GT(sum, 0.0);
+    fs::remove(out);
+    EXPECT_TRUE(dirHasOnly({}));
+  }
+}
+
+// A projection the tool lacks, or a size its layout cannot have, is refused with a message
+// that names the flag, exit 1, and neither the plate nor its preview written.
+TEST_F(CloudrenderCli, BadProjectionOrDomeSizeIsAnErrorNamingTheFlag) {
+  const std::string out = " --steps 8 --frames 1 -q -o " + (dir / "p.exr").string() + " --preview " +
+                          (dir / "p.png").string();
+  struct Case {
+    std::string args, message, detail;
+  };
+  const Case cases[] = {
+      {"--projection fisheye --width 32 --height 16", "--projection: unknown projection 'fisheye'",
+       "(expected pinhole, latlong or cubemap)"},
+      {"--projection latlong --width 65", "--projection latlong: ", "2:1 (width = 2 x height), not 65x32"},  // an odd width
+      {"--projection latlong --width 64 --height 40", "--projection latlong: ", "not 64x40"},
+      {"--projection cubemap --width 8 --height 50", "--projection cubemap: ", "N x 6N (height = 6 x width), not 8x50"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    ProcessResult r = run(c.args + out);
+    EXPECT_EQ(exitStatus(r), 1) << r.output;
+    EXPECT_NE(r.output.find("cloudrender: error: " + c.message), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.detail), std::string::npos) << r.output;
+    EXPECT_TRUE(dirHasOnly({})) << r.output;
+  }
 }
 
 #endif
