@@ -52,6 +52,19 @@ inline Vec3<typename L::F> loadPoint(const QueryPacket<L::width>& k, const float
   return {loadLanes<L>(a), loadLanes<L>(b), loadLanes<L>(c)};
 }
 
+/// The opening every point query shares: denormals flushed for the batch (as the tile kernel
+/// flushes them for a tile: the same bits at every width), then body(k, u, tx, p) for each
+/// packet k with its point p loaded from in[0], in[1], in[2].
+template <class L, class Body>
+inline void forEachPointPacket(const QueryJob& job, size_t begin, size_t end, Body&& body) {
+  FlushDenormals ftz;
+  const ShaderUniforms& u = *job.uniforms;
+  const ShaderTextures& tx = *job.textures;
+  forEachPacket<L::width>(begin, end, [&](const QueryPacket<L::width>& k) {
+    body(k, u, tx, loadPoint<L>(k, job.in[0], job.in[1], job.in[2]));
+  });
+}
+
 template <class L>
 inline void storeOut(const QueryPacket<L::width>& k, typename L::F v, float* out, size_t stride = 1, size_t offset = 0) {
   if (!out) return;
@@ -65,11 +78,8 @@ inline void storeOut(const QueryPacket<L::width>& k, typename L::F v, float* out
 template <class L>
 void densityLanes(const QueryJob& job, size_t begin, size_t end) {
   using F = typename L::F;
-  FlushDenormals ftz;
-  const ShaderUniforms& u = *job.uniforms;
-  const ShaderTextures& tx = *job.textures;
-  forEachPacket<L::width>(begin, end, [&](const QueryPacket<L::width>& k) {
-    const Vec3<F> p = loadPoint<L>(k, job.in[0], job.in[1], job.in[2]);
+  forEachPointPacket<L>(job, begin, end, [&](const QueryPacket<L::width>& k, const ShaderUniforms& u,
+                                             const ShaderTextures& tx, const Vec3<F>& p) {
     const F h = heightFraction<L>(u, p);
     const Weather<F> w = sampleWeather<L>(u, tx, p);
     storeOut<L>(k, cloudDensity<L>(u, tx, p, h, w, 0.f, job.detail != 0, k.template valid<L>(), job.plan.densityBound),
@@ -81,11 +91,8 @@ void densityLanes(const QueryJob& job, size_t begin, size_t end) {
 template <class L>
 void weatherLanes(const QueryJob& job, size_t begin, size_t end) {
   using F = typename L::F;
-  FlushDenormals ftz;
-  const ShaderUniforms& u = *job.uniforms;
-  const ShaderTextures& tx = *job.textures;
-  forEachPacket<L::width>(begin, end, [&](const QueryPacket<L::width>& k) {
-    const Vec3<F> p = loadPoint<L>(k, job.in[0], job.in[1], job.in[2]);
+  forEachPointPacket<L>(job, begin, end, [&](const QueryPacket<L::width>& k, const ShaderUniforms& u,
+                                             const ShaderTextures& tx, const Vec3<F>& p) {
     const Weather<F> w = sampleWeather<L>(u, tx, p);
     storeOut<L>(k, w.coverage, job.out[0]);
     storeOut<L>(k, w.type, job.out[1]);
@@ -101,13 +108,10 @@ void weatherLanes(const QueryJob& job, size_t begin, size_t end) {
 template <class L>
 void marchSegmentLanes(const QueryJob& job, size_t begin, size_t end) {
   using F = typename L::F;
-  FlushDenormals ftz;
-  const ShaderUniforms& u = *job.uniforms;
-  const ShaderTextures& tx = *job.textures;
   MarchPlan plan = job.plan;
   plan.lightMarch = 0;
-  forEachPacket<L::width>(begin, end, [&](const QueryPacket<L::width>& k) {
-    const Vec3<F> a = loadPoint<L>(k, job.in[0], job.in[1], job.in[2]);
+  forEachPointPacket<L>(job, begin, end, [&](const QueryPacket<L::width>& k, const ShaderUniforms& u,
+                                             const ShaderTextures& tx, const Vec3<F>& a) {
     const Vec3<F> b = loadPoint<L>(k, job.in[3], job.in[4], job.in[5]);
     const Vec3<F> d = b - a;
     const F len = length(d);
@@ -134,12 +138,9 @@ template <class L>
 void convergedSegmentLanes(const QueryJob& job, size_t begin, size_t end) {
   using F = typename L::F;
   using M = typename L::M;
-  FlushDenormals ftz;
-  const ShaderUniforms& u = *job.uniforms;
-  const ShaderTextures& tx = *job.textures;
   const int n = job.steps;
-  forEachPacket<L::width>(begin, end, [&](const QueryPacket<L::width>& k) {
-    const Vec3<F> a = loadPoint<L>(k, job.in[0], job.in[1], job.in[2]);
+  forEachPointPacket<L>(job, begin, end, [&](const QueryPacket<L::width>& k, const ShaderUniforms& u,
+                                             const ShaderTextures& tx, const Vec3<F>& a) {
     const Vec3<F> b = loadPoint<L>(k, job.in[3], job.in[4], job.in[5]);
     const Vec3<F> d = b - a;
     const F len = length(d);
