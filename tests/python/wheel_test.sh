@@ -11,13 +11,13 @@ mkdir -p "$work"
 # libclouds the cached objects of the main build: with its compiler by the same name (not
 # Python's, which scikit-build-core would take) and its generator (Make), since ccache hashes
 # both the compiler's name and the -MT target names, which Ninja spells otherwise. JOBS
-# bounds the compilers.
-launcher=(-C "cmake.define.CMAKE_CXX_COMPILER=$cxx")
-command -v ccache >/dev/null && launcher+=(-C cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# bounds the compilers. (--config-settings in full: Debian 12's pip 23.0 has no -C for it.)
+launcher=(--config-settings "cmake.define.CMAKE_CXX_COMPILER=$cxx")
+command -v ccache >/dev/null && launcher+=(--config-settings cmake.define.CMAKE_CXX_COMPILER_LAUNCHER=ccache)
 export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Unix Makefiles}"
 export CMAKE_BUILD_PARALLEL_LEVEL="${JOBS:-$(nproc)}"
 "$python" -m pip wheel --quiet --no-build-isolation --no-deps -w "$work/dist" \
-  -C build-dir="$work/build" "${launcher[@]}" "$src"
+  --config-settings build-dir="$work/build" "${launcher[@]}" "$src"
 "$python" -m pip install --quiet --no-deps --target "$work/site" "$work/dist"/libclouds-*.whl
 # from a folder of its own, so that nothing of the source or build tree is importable
 mkdir -p "$work/run"
