@@ -21,7 +21,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
 // The turbidities Preetham et al. fitted their model over (render/preetham.h).
 constexpr float kMinTurbidity = 2.f, kMaxTurbidity = 10.f;
 
