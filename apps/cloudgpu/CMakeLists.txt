@@ -15,5 +15,6 @@ target_link_libraries(cloudgpu_port PUBLIC clouds PkgConfig::epoxy)
 
 add_executable(cloudgpu main.cpp)
 target_compile_options(cloudgpu PRIVATE -Wall -Wextra)
+target_include_directories(cloudgpu PRIVATE ${PROJECT_SOURCE_DIR}/apps)  # (common/: flags shared with cloudrender)
 target_link_libraries(cloudgpu PRIVATE cloudgpu_port CLI11::CLI11)
 install(TARGETS cloudgpu RUNTIME DESTINATION bin)

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/scene_flags.h"
 #include "clouds/clouds.h"
 #include "egl_context.h"
 #include "gl_port.h"
@@ -13,22 +14,14 @@
 int main(int argc, char** argv) {
   CLI::App app{"cloudgpu: the GLSL compute port of the libclouds shader (a test client and an example port)"};
   std::string scenePath, outPath, shaderPath;
-  std::optional<int> width, height, steps, frames, downsample;
-  std::optional<float> timeS;
-  std::optional<uint32_t> seed;
+  apps::SceneFlags flags;
   std::vector<std::string> bugs, defines;
   int eglDevice = -1;
   bool quiet = false, listBugs = false;
   app.add_option("scene", scenePath, "scene file (libclouds-scene/1 JSON); default: the built-in scene")
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", outPath, "output plate (OpenEXR, the layout of cloudrender's)");
-  app.add_option("--width", width, "image width (overrides image.width)")->check(CLI::Range(1, 16384));
-  app.add_option("--height", height, "image height (overrides image.height)")->check(CLI::Range(1, 16384));
-  app.add_option("--steps", steps, "march steps (overrides clouds.steps)")->check(CLI::Range(1, clouds::kMaxConvergentSteps));
-  app.add_option("--downsample", downsample, "cloud resolution divisor (overrides clouds.downsample)")->check(CLI::Range(1, 16));
-  app.add_option("--frames", frames, "jittered frames averaged (overrides clouds.frames)")->check(CLI::Range(1, 1024));
-  app.add_option("--time", timeS, "time in seconds for the winds (overrides time_s)");
-  app.add_option("--seed", seed, "jitter sequence seed (overrides clouds.seed)");
+  flags.add(app);
   app.add_option("--bug", bugs, "build a porting-mistake variant of the shader (repeatable; --list-bugs names them)");
   app.add_option("--define", defines, "an extra #define for the shader (repeatable)");
   app.add_option("--shader", shaderPath, "compile this GLSL file instead of the built-in clouds.comp")->check(CLI::ExistingFile);
@@ -50,13 +43,7 @@ int main(int argc, char** argv) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
-    if (width) scene.width = *width;
-    if (height) scene.height = *height;
-    if (steps) scene.clouds.steps = *steps;
-    if (downsample) scene.clouds.downsample = *downsample;
-    if (frames) scene.clouds.frames = *frames, scene.clouds.temporal = true;
-    if (timeS) scene.time_s = *timeS;
-    if (seed) scene.clouds.seed = *seed;
+    flags.apply(scene);
     clouds::validateScene(scene);
     cloudgpu::PortOptions options;
     for (const std::string& b : bugs) options.defines.push_back(cloudgpu::findBug(b).define);

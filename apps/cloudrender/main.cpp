@@ -12,6 +12,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "common/scene_flags.h"
 #include "clouds/clouds.h"
 #include "clouds/gpu_port.h"
 #include "clouds/image_io.h"
@@ -94,9 +95,7 @@ void writeTextAtomically(const std::filesystem::path& path, const std::string& t
 int main(int argc, char** argv) {
   CLI::App app{"cloudrender: render a Nubis-style volumetric cloud plate (libclouds)"};
   std::string scenePath, outPath, previewPath, dumpPath, dumpTexturesDir;
-  std::optional<int> width, height, steps, frames, downsample;
-  std::optional<float> timeS;
-  std::optional<uint32_t> seed;
+  apps::SceneFlags flags;
   int threads = 0, tile = 16;
   std::string isa = "auto", rangeText, blendText, cropText, projection = "pinhole";
   double fps = 24;
@@ -113,13 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--dump-uniforms", dumpPath,
                  "write the constants a GPU port takes for this scene (uniform block with std140 offsets, camera, "
                  "cloud-image size, every frame's jitter; docs/PORTING.md) as JSON; without -o nothing is rendered");
-  app.add_option("--width", width, "image width (overrides image.width)")->check(CLI::Range(1, 16384));
-  app.add_option("--height", height, "image height (overrides image.height)")->check(CLI::Range(1, 16384));
-  app.add_option("--steps", steps, "march steps (overrides clouds.steps; 1..256, up to 4096 in convergent integration)")
-      ->check(CLI::Range(1, clouds::kMaxConvergentSteps));
-  app.add_option("--downsample", downsample, "cloud resolution divisor (overrides clouds.downsample)")
-      ->check(CLI::Range(1, 16));
-  app.add_option("--frames", frames, "jittered frames averaged (overrides clouds.frames)")->check(CLI::Range(1, 1024));
+  flags.add(app);
   app.add_option("--threads", threads, "worker threads, 0 = all cores (the result does not depend on it)")
       ->check(CLI::Range(0, 1024));
   app.add_option("--tile", tile, "tile size in cloud pixels (the result does not depend on it)")
@@ -143,8 +136,6 @@ int main(int argc, char** argv) {
                  "EXR layers, comma-separated: rgba, transmittance, cloud_distance, samples, beauty, depth, "
                  "cloud_shadow, all, default (all but samples), none (the main RGBA only)")
       ->capture_default_str();
-  app.add_option("--time", timeS, "time in seconds for the winds (overrides time_s)");
-  app.add_option("--seed", seed, "jitter sequence seed (overrides clouds.seed)");
   app.add_option("--range", rangeText,
                  "render frames FIRST-LAST[xSTEP] (e.g. 1-240, 1-240x2, 7) in one process: frame n at time_s + n / "
                  "fps; '#' in -o and --preview marks the zero-padded frame number (plate.####.exr)");
@@ -188,28 +179,16 @@ int main(int argc, char** argv) {
     exrOptions.layers = parsed("--aovs", [&] { return clouds::parsePlateLayers(aovs); });
     const auto t0 = std::chrono::steady_clock::now();
     clouds::Scene scene = scenePath.empty() ? clouds::defaultScene() : clouds::loadScene(scenePath);
-    if (width) scene.width = *width;
-    if (height) scene.height = *height;
+    flags.apply(scene);
     const clouds::Projection proj = parsed("--projection", [&] { return clouds::parseProjection(projection); });
     // a sky dome's height follows from its width unless given (and its width from the height)
     if (proj == clouds::Projection::LatLong) {
-      if (!height) scene.height = std::max(1, scene.width / 2);
-      else if (!width) scene.width = 2 * scene.height;
+      if (!flags.height) scene.height = std::max(1, scene.width / 2);
+      else if (!flags.width) scene.width = 2 * scene.height;
     } else if (proj == clouds::Projection::CubeMap) {
-      if (!height) scene.height = 6 * scene.width;
-      else if (!width) scene.width = std::max(1, scene.height / 6);
+      if (!flags.height) scene.height = 6 * scene.width;
+      else if (!flags.width) scene.width = std::max(1, scene.height / 6);
     }
-    if (steps) {
-      if (*steps > 256 && scene.clouds.integration != clouds::Integration::Convergent)
-        throw clouds::Error("--steps: " + std::to_string(*steps) +
-                            " is over 256, the most of the original's integration (up to " +
-                            std::to_string(clouds::kMaxConvergentSteps) + " with clouds.integration \"convergent\")");
-      scene.clouds.steps = *steps;
-    }
-    if (downsample) scene.clouds.downsample = *downsample;
-    if (frames) scene.clouds.frames = *frames, scene.clouds.temporal = true;
-    if (timeS) scene.time_s = *timeS;
-    if (seed) scene.clouds.seed = *seed;
     clouds::validateScene(scene);
     // A dome's size that its layout cannot have: refused here, before the textures load, and
     // named by the flag (the renderer refuses it too, but cannot say where the size came from).
