@@ -124,8 +124,10 @@ void marchSegmentLanes(const QueryJob& job, size_t begin, size_t end) {
     const Vec4<F> res = raymarch<L>(u, tx, a, rd * stepSize, steps, F(INFINITY), F(0.f), live, firstHit, samples, plan);
     const F t = select(live, 1.f - res.w, F(1.f));
     storeOut<L>(k, t, job.out[0]);
-    // -ln T from the kernels' log2 (ln 2 = 0.6931472)
-    storeOut<L>(k, select(live, -(log2L(t) * 0.693147180559945309f), F(0.f)), job.out[1]);
+    // -ln T from the kernels' log2 (ln 2 = 0.6931472), as 0 - x: xsimd negates by flipping the
+    // sign bit on SSE and AVX but as 0 - x on AVX-512, so -(+0) would be -0 on one and +0 on
+    // the other where T = 1; 0 - x is +0 on every width (docs/SIMD.md)
+    storeOut<L>(k, select(live, F(0.f) - log2L(t) * 0.693147180559945309f, F(0.f)), job.out[1]);
     storeOut<L>(k, select(live, samples, F(0.f)), job.out[2]);
   });
 }
