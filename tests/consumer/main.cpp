@@ -2,12 +2,14 @@
 // reads it back (the reading through the installed OpenImageIO plugin); then asks the query
 // API (clouds/query.h) for the plate's own rays and checks that it returns the plate's pixels.
 #include <clouds/clouds.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 int main() {
@@ -22,7 +24,8 @@ int main() {
   std::printf("consumer: %dx%d mean alpha %.4f\n", plate.width, plate.height, alpha / (plate.width * plate.height));
   clouds::Image8 png(plate.width, plate.height, 4);
   for (size_t i = 0; i < png.texels.size(); ++i) png.texels[i] = uint8_t(255.f * std::min(1.f, plate.rgba[i]));
-  const auto file = std::filesystem::temp_directory_path() / "libclouds-consumer.png";
+  // (a name of this process's own: ctest runs the CMake and the pkg-config consumers at once)
+  const auto file = std::filesystem::temp_directory_path() / ("libclouds-consumer-" + std::to_string(getpid()) + ".png");
   clouds::writePng(file, png);
   const bool same = clouds::readImage8(file).texels == png.texels;
   std::filesystem::remove(file);
