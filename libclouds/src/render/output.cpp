@@ -37,7 +37,8 @@ class HazeGrid {
   HazeGrid(const SkyBackdrop& sky, const CameraFrame& cam, int w, int h)
       : w_(w), h_(h), nx_(nodes(w)), ny_(nodes(h)), haze_(size_t(nx_) * ny_) {
     tbb::parallel_for(0, ny_, [&](int j) {
-      for (int i = 0; i < nx_; ++i) haze_[size_t(j) * nx_ + i] = sky.haze(direction(cam, coord(i, w_), coord(j, h_)));
+      for (int i = 0; i < nx_; ++i)
+        haze_[size_t(j) * nx_ + i] = sky.haze(direction(cam, coord(i, w_), coord(j, h_), w_, h_));
     });
   }
 
@@ -60,7 +61,6 @@ class HazeGrid {
   // nodes at 0, k, 2k, ... and at n - 1 (at least two, so that every pixel has a cell)
   static int nodes(int n) { return std::max(2, (n - 1 + kGridStep - 1) / kGridStep + 1); }
   static int coord(int i, int n) { return std::min(i * kGridStep, std::max(n - 1, 1)); }
-  kernel::Vec3<float> direction(const CameraFrame& cam, int x, int y) const { return direction(cam, x, y, w_, h_); }
 
   int w_, h_, nx_, ny_;
   std::vector<kernel::Vec3<float>> haze_;
