@@ -51,11 +51,10 @@ plate terrain scenes/terrain.json
 for scene in sunset inside above overcast; do plate "$scene" "scenes/gallery/$scene.json"; done
 
 # docs/LOOK.md: the built-in default before it became a sky of cumulus (the view the tests and
-# benchmarks keep, one frame) beside it, and the jitter grain at 100 %: one frame (the shader's,
+# benchmarks keep, one frame), shown beside default.png, and the jitter grain at 100 %: one frame (the shader's,
 # scenes/presets/single-frame.json) against the default's 8
 echo '{"camera": {"rotation_deg": [-18, 77.9, 0]}, "weather": {"seed": 23}}' > "$work/before.json"
 plate look-before "$work/before.json"
-cp "$images/default.png" "$work/look-after.png" && publish "$work/look-after.png" look-after.png
 "$render" scenes/presets/single-frame.json -q -o "$work/one.exr" --preview "$work/one.png" >/dev/null
 crop=480x270+1290+370  # the sunlit top of the cloud on the right, where one frame speckles most
 oiiotool --nosoftwareattrib "$work/one.png" --cut "$crop" "$work/default.png" --cut "$crop" --mosaic:pad=12 2x1 \

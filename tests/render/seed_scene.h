@@ -5,8 +5,9 @@
 namespace clouds::test {
 
 /// The view the render tests are tuned on and the benchmarks measure, fixed so that a change
-/// of the built-in default's look leaves their thresholds and their logged figures as they are: the demo pitched up 18 degrees at the scattered cumulus of
-/// weather seed 23, one frame as the shader renders it.
+/// of the built-in default's look leaves their thresholds and their logged figures as they
+/// are: the demo pitched up 18 degrees at the scattered cumulus of weather seed 23, one frame
+/// as the shader renders it.
 inline Scene testView() {
   Scene s = demoScene();
   s.camera.rotation_deg = {-18.f, 77.9f, 0.f};
